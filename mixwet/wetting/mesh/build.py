@@ -20,13 +20,14 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RingMesh", "ring_counts", "build_from_profile", "cap_profile", "stitch",
-           "stretched_start", "start_stretch"]
+__all__ = ["RingMesh", "ProfileTable", "profile_table", "ring_counts", "build_from_profile",
+           "cap_profile", "stitch", "stretched_start", "start_stretch"]
 
 # Footprint stretch of the start meshes built by build_from_profile in this context (1 =
 # round). Set by :func:`stretched_start` around a solve (the effective groove model, whose
@@ -200,7 +201,45 @@ def _equal_arc_angle(phi: np.ndarray, ax: float, ay: float) -> np.ndarray:
     return np.interp(phi * arc[-1] / (2 * np.pi), arc, t)
 
 
-def build_from_profile(r: np.ndarray, z: np.ndarray, n: int) -> RingMesh:
+@dataclass(frozen=True)
+class ProfileTable:
+    """A dense axisymmetric profile prepared for :func:`build_from_profile`: arc length
+    s [length] from the apex, r, z [length] and the tangent components dr/ds, dz/ds [-].
+    Prepared once per solve, it serves every resolution."""
+
+    s: np.ndarray
+    r: np.ndarray
+    z: np.ndarray
+    dr: np.ndarray
+    dz: np.ndarray
+
+
+def profile_table(r: np.ndarray, z: np.ndarray) -> ProfileTable:
+    """Arc length and unit tangent of the dense profile (r, z) [length], apex first."""
+    r = np.asarray(r, float)
+    z = np.asarray(z, float)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    return ProfileTable(s, r, z, np.gradient(r, s), np.gradient(z, s))
+
+
+@functools.lru_cache(maxsize=64)
+def _ring_topology(m: tuple) -> tuple:
+    """Ring starts, ring index and in-ring index of every vertex, and the stitched
+    triangles, for the ring vertex counts ``m`` (cached: the same counts recur at every
+    solve of a given resolution and contact angle). Read only: callers copy T."""
+    m = np.asarray(m)
+    n = len(m) - 1
+    start = np.concatenate([[0], np.cumsum(m)])
+    ring = np.repeat(np.arange(n + 1), m)
+    j = np.arange(start[-1]) - start[ring]
+    T = np.concatenate([stitch(start[k], m[k], start[k + 1], m[k + 1]) for k in range(n)])
+    for a in (start, ring, j, T):
+        a.flags.writeable = False
+    return start, ring, j, T
+
+
+def build_from_profile(r: np.ndarray, z: np.ndarray, n: int,
+                       table: ProfileTable | None = None) -> RingMesh:
     """Ring mesh with ``n`` rings on the axisymmetric profile (r, z), apex first.
 
     In a :func:`stretched_start` context the mesh is elliptic (see there).
@@ -211,19 +250,18 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int) -> RingMesh:
         Dense profile from the apex (r = 0) to the contact line (z = 0) [length].
     n : int
         Number of rings (the contact line is ring n), >= 2.
+    table : ProfileTable, optional
+        ``profile_table(r, z)``, when the caller builds several resolutions on one profile.
     """
-    r = np.asarray(r, float)
-    z = np.asarray(z, float)
-    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    pt = profile_table(r, z) if table is None else table
+    s, r, z = pt.s, pt.r, pt.z
     sk = np.linspace(0.0, s[-1], n + 1)
     rk = np.interp(sk, s, r)
     zk = np.interp(sk, s, z)
     rk[0] = 0.0
     zk[-1] = 0.0
     # unit tangent along the profile, outward normal = tangent rotated by -90 deg
-    dr = np.gradient(r, s)
-    dz = np.gradient(z, s)
-    tr, tz = np.interp(sk, s, dr), np.interp(sk, s, dz)
+    tr, tz = np.interp(sk, s, pt.dr), np.interp(sk, s, pt.dz)
     nr, nz = -tz, tr
     nrm = np.hypot(nr, nz)
     nr, nz = nr / nrm, nz / nrm
@@ -238,9 +276,7 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int) -> RingMesh:
     nrm = np.hypot(nr, nz)
     nr, nz = nr / nrm, nz / nrm
     m = ring_counts(rk, s[-1] / n)
-    start = np.concatenate([[0], np.cumsum(m)])
-    ring = np.repeat(np.arange(n + 1), m)
-    j = np.arange(start[-1]) - start[ring]
+    start, ring, j, T = _ring_topology(tuple(int(v) for v in m))
     phi = 2 * np.pi * j / m[ring]
     c, si = np.cos(phi), np.sin(phi)
     a = start_stretch()
@@ -253,7 +289,7 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int) -> RingMesh:
     else:
         X = np.stack([rk[ring] * c, rk[ring] * si, zk[ring]], 1)
         D = np.stack([nr[ring] * c, nr[ring] * si, nz[ring]], 1)
-    T = np.concatenate([stitch(start[k], m[k], start[k + 1], m[k + 1]) for k in range(n)])
+    T = T.copy()
     if a != 1.0 and _EQUIANGULATE.get():
         # the stretched zipper leaves slivers (min quality 0.1 at stretch 1.75): Lawson
         # flips on the start surface (measured: min quality 0.71, min angle 35 deg)
@@ -262,5 +298,5 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int) -> RingMesh:
         T = equiangulate(X, T)[0]
     u = ring / n
     uv = np.stack([u * c, u * si], 1)
-    return RingMesh(X=X, T=T, D=D, line=np.arange(start[n], start[n + 1]), ring_start=start,
-                    uv=uv)
+    return RingMesh(X=X, T=T, D=D, line=np.arange(start[n], start[n + 1]),
+                    ring_start=start.copy(), uv=uv)

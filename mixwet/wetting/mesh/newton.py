@@ -24,6 +24,10 @@ from .wall import WallField, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
 
+# relative volume error that counts as exact (round-off of the triangle sum; the issue's
+# bar is 1e-10)
+_VTOL = 1e-14
+
 _K1 = np.array([1, 2, 0])   # corner k -> k + 1 (mod 3)
 _K2 = np.array([2, 0, 1])   # corner k -> k + 2 (mod 3)
 
@@ -283,6 +287,10 @@ class DropProblem:
         Secant iterations on beta in V(s + beta d) = V0 with d = gV / |gV|^2 (gV at s, or
         the one passed in): after a KKT step the volume is already right to first order,
         so one or two volume-only evaluations reach round-off.
+
+        Round-off level is ``_VTOL`` relative: the volume is a sum over M triangles,
+        whose rounding error grows like sqrt(M) ulp (measured up to 1.1e-15 at M = 1500),
+        so a target at 1e-15 was met only by chance and cost up to 8 extra evaluations.
         """
         s = s.copy()
         if gV is None:
@@ -291,8 +299,9 @@ class DropProblem:
         V = self.volume_only(s)
         b0, V0b = 0.0, V
         b1 = self.V0 - V           # first guess: dV/dbeta = 1 at beta = 0
+        vtol = _VTOL * self.V0
         for _ in range(4):
-            if abs(V0b - self.V0) <= 1e-15 * self.V0:
+            if abs(V0b - self.V0) <= vtol:
                 return s + b0 * d
             V1 = self.volume_only(s + b1 * d)
             slope = (V1 - V0b) / (b1 - b0) if b1 != b0 else 0.0
@@ -300,13 +309,13 @@ class DropProblem:
             if not np.isfinite(slope) or abs(slope) < 1e-3:
                 break
             b1 = b1 + (self.V0 - V1) / slope
-        if abs(V0b - self.V0) <= 1e-15 * self.V0:
+        if abs(V0b - self.V0) <= vtol:
             return s + b0 * d
         # fallback: Newton along the current volume gradient
         s = s + b0 * d
         for _ in range(maxit):
             V, g = self.volume(s, grad=True)
-            if abs(V - self.V0) <= 1e-15 * self.V0:
+            if abs(V - self.V0) <= vtol:
                 return s
             s = s + (self.V0 - V) / (g @ g) * g
         V = self.volume_only(s)
@@ -376,15 +385,53 @@ def _kkt_solve(H, g, shift=0.0):
     step only sums the triplet values into place (np.bincount) instead of sorting them
     again.
     """
+    n = H.N
+    if n < _DENSE_N:
+        return _kkt_dense(H, g, shift), n
     from scipy.sparse import csc_matrix
     from scipy.sparse.linalg import splu
 
-    n = H.N
     inv, nnz, indices, indptr = _kkt_pattern(H)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
     data = np.bincount(inv, weights=vals, minlength=nnz)
     K = csc_matrix((data, indices, indptr), shape=(n + 1, n + 1))
     return splu(K, **_SPLU_OPTS), n
+
+
+# Below this many unknowns the KKT matrix is factorised dense (LAPACK getrf): measured
+# 0.008 vs 0.041 ms at N = 19, 0.024 vs 0.071 ms at N = 61, 0.35 vs 0.27 ms at N = 217.
+_DENSE_N = 160
+
+
+class _DenseLU:
+    """Dense LU factors with the ``solve`` of scipy's SuperLU object."""
+
+    def __init__(self, K):
+        from scipy.linalg import lu_factor
+
+        self._lu = lu_factor(K, check_finite=False)
+        if not np.all(np.isfinite(self._lu[0])) or np.any(np.diag(self._lu[0]) == 0.0):
+            raise RuntimeError("Factor is exactly singular")
+
+    def solve(self, b):
+        from scipy.linalg import lu_solve
+
+        return lu_solve(self._lu, b, check_finite=False)
+
+
+def _kkt_dense(H, g, shift):
+    """Dense [[H + shift I, g], [g^T, 0]], its flat scatter index cached per topology."""
+    n = H.N
+    key = ("dense", len(H.rows))
+    lin = H.prob._pattern.get(key)
+    if lin is None:
+        idx = np.arange(n)
+        rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
+        cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
+        lin = H.prob._pattern[key] = rows.astype(np.int64) * (n + 1) + cols
+    vals = np.concatenate([H.data, g, g, np.full(n, shift)])
+    K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1)
+    return _DenseLU(K)
 
 
 # COLAMD as before, without supernode relaxation / panels: 1.3-1.5x faster factorisations

@@ -18,7 +18,7 @@ from ..._validate import choice, in_range
 from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Flat, Grooved, Striped
-from .build import build_from_profile, cap_profile
+from .build import build_from_profile, cap_profile, profile_table
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
 from .wall import striped_wall, uniform_wall
@@ -106,7 +106,7 @@ def _level(scene_d, n, theta0, seeds=()):
     next level (s = s_inf + C h^2 with h halving each level).
     """
     r, z = scene_d["profile"]
-    m = build_from_profile(r, z, n)
+    m = build_from_profile(r, z, n, table=scene_d.get("table"))
     if scene_d.get("y0"):   # centre the drop on a stripe: the symmetric position
         m.X[:, 1] += scene_d["y0"]
     if scene_d.get("groove") is not None:
@@ -367,6 +367,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
     for i, k in enumerate(kinds):
         # the preferred start, then the other one if Newton fails from it
         scene_d["profile"] = _start_profile(theta0, bond, k)
+        scene_d["table"] = profile_table(*scene_d["profile"])
         try:
             return _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
                                  wextra, t0)
