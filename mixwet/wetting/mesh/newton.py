@@ -467,7 +467,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
     chord_ok = False
     for it in range(1, maxiter + 1):
         chord = chord_ok and lu is not None and history and history[-1] < 1e-3
-        E, g, V, gV, hess = ev if it == 1 else prob.evaluate_lazy(s)
+        E, g, V, gV, hess = ev   # at s: from before the loop, or the accepted trial point
         p_ls = (g @ gV) / (gV @ gV)
         r = g - p_ls * gV
         res = np.linalg.norm(r) / max(np.linalg.norm(g), 1e-300)
@@ -512,16 +512,23 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         else:
             ds, p_new = step
         # backtracking line search on the volume manifold
+        # (the full step is tried with the full evaluation the next iteration needs anyway,
+        # the shortened ones with the energy alone)
         alpha = 1.0
         accepted = False
         slope = r @ ds
+        ev_t = None
         for _ in range(30):
             try:
                 st = prob.project_volume(s + alpha * ds, gV=gV)
             except ConvergenceError:
                 alpha *= 0.5
                 continue
-            Et = prob.energy(st)
+            if alpha == 1.0:
+                ev_t = prob.evaluate_lazy(st)
+                Et = ev_t[0]
+            else:
+                Et = prob.energy(st)
             if np.isfinite(Et) and (Et <= E + 1e-4 * alpha * slope
                                     or abs(Et - E) <= 1e-13 * abs(E)):
                 accepted = True
@@ -530,6 +537,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         if not accepted:
             break
         s, p = st, (p_new if alpha == 1.0 else p_ls)
+        ev = ev_t if alpha == 1.0 else prob.evaluate_lazy(s)
     raise ConvergenceError("mesh minimiser did not converge", len(history),
                            history[-1] if history else float("nan"),
                            dict(state or {}, s=s, pressure=p, history=history))

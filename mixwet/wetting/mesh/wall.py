@@ -28,17 +28,22 @@ _GW = 0.5 * _GW
 
 
 class WallField:
-    """w(y) with its antiderivative W(y) and derivative w'(y) (vectorised callables)."""
+    """w(y) with its antiderivative W(y) and derivative w'(y) (vectorised callables).
 
-    def __init__(self, W, w, dw, description=""):
+    ``uniform`` is the constant w of a homogeneous wall (None otherwise): there the edge
+    integrals are closed forms and :func:`wall_terms` skips the quadrature.
+    """
+
+    def __init__(self, W, w, dw, description="", uniform=None):
         self.W, self.w, self.dw = W, w, dw
         self.description = description
+        self.uniform = None if uniform is None else float(uniform)
 
 
 def uniform_wall(w0: float) -> WallField:
     """Homogeneous wall tension w0 [energy/area]."""
     return WallField(lambda y: w0 * y, lambda y: np.full_like(y, w0), lambda y: np.zeros_like(y),
-                     f"uniform w={w0:g}")
+                     f"uniform w={w0:g}", uniform=w0)
 
 
 def _q(t):
@@ -109,25 +114,39 @@ def wall_terms(P: np.ndarray, field: WallField, hessian: bool = True):
     """
     Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0), without its overhead
     dx = Pj[:, 0] - P[:, 0]
-    yq = P[:, 1:2] + _GT[None] * (Pj[:, 1:2] - P[:, 1:2])       # (m, q)
-    Wq = field.W(yq) @ _GW
-    wq = field.w(yq)
-    a = wq @ (_GW * (1 - _GT))
-    b = wq @ (_GW * _GT)
-    E = -(dx * Wq).sum()
     m = len(P)
-    ge = np.stack([Wq, -dx * a, -Wq, -dx * b], 1)               # per edge, (xi, yi, xj, yj)
-    g = np.zeros((m, 2))
-    g += ge[:, :2]
-    g += np.concatenate((ge[-1:, 2:], ge[:-1, 2:]))   # np.roll(ge[:, 2:], 1, axis=0)
+    w0 = field.uniform
+    if w0 is not None:
+        # W linear: the edge mean of W is W at the midpoint, a = b = w0 / 2, w' = 0
+        Wq = (0.5 * w0) * (P[:, 1] + Pj[:, 1])
+        a = b = np.full(m, 0.5 * w0)
+    else:
+        yq = P[:, 1:2] + _GT[None] * (Pj[:, 1:2] - P[:, 1:2])       # (m, q)
+        Wq = field.W(yq) @ _GW
+        wq = field.w(yq)
+        a = wq @ (_GW * (1 - _GT))
+        b = wq @ (_GW * _GT)
+    E = -(dx * Wq).sum()
+    # per edge e = (i, j = i + 1): dE/d(x_i, y_i, x_j, y_j) = (Wq, -dx a, -Wq, -dx b);
+    # vertex i collects the start terms of edge i and the end terms of edge i - 1
+    g = np.empty((m, 2))
+    g[:, 0] = Wq
+    g[1:, 0] -= Wq[:-1]
+    g[0, 0] -= Wq[-1]
+    g[:, 1] = -dx * a
+    bd = dx * b
+    g[1:, 1] -= bd[:-1]
+    g[0, 1] -= bd[-1]
     if not hessian:
         return E, g, None
-    dq = field.dw(yq)
     H = np.zeros((m, 4, 4))
     H[:, 0, 1] = H[:, 1, 0] = a
     H[:, 0, 3] = H[:, 3, 0] = b
     H[:, 2, 1] = H[:, 1, 2] = -a
     H[:, 2, 3] = H[:, 3, 2] = -b
+    if w0 is not None:
+        return E, g, H
+    dq = field.dw(yq)
     H[:, 1, 1] = -dx * (dq @ (_GW * (1 - _GT) ** 2))
     H[:, 1, 3] = H[:, 3, 1] = -dx * (dq @ (_GW * _GT * (1 - _GT)))
     H[:, 3, 3] = -dx * (dq @ (_GW * _GT ** 2))
