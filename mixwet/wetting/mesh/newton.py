@@ -67,6 +67,8 @@ class DropProblem:
         Hnz[:, _K2, _K1] = self._C[..., 2]
         self._Hnz = Hnz
         self._pattern = {}       # KKT sparsity patterns of this topology (see _kkt_solve)
+        self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
+        self._rc = None          # triplet rows and columns of the Hessian
 
     def positions(self, s):
         X = self.X0 + s[:, None] * self.D
@@ -225,8 +227,14 @@ class DropProblem:
             HZ = (q[:, None, None] * self._Hnz + nz[:, None, None] * self._Hq
                   + gnz[:, :, None] * gq[:, None, :] + gq[:, :, None] * gnz[:, None, :]) / 24.0
             Hs = Hs + self.bond * HZ
-        Hw = wall_terms(P, self.wall, True)[2]
-        Hl = np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
+        Hl = self._Hl_uniform if self.wall.uniform is not None else None
+        if Hl is None:
+            Hw = wall_terms(P, self.wall, True)[2]
+            Hl = np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
+            if self.wall.uniform is not None:
+                # a homogeneous wall's Hessian blocks do not depend on the positions, and the
+                # move directions are fixed: the same blocks at every step
+                self._Hl_uniform = Hl
         data = np.concatenate([Hs.ravel(), Hl.ravel()])
         return _Hess(self, data)
 
@@ -331,8 +339,10 @@ class _Hess:
     def __init__(self, prob, data):
         self.N = prob.N
         self.prob = prob
-        self.rows = np.concatenate([prob._rows, prob._lrows])
-        self.cols = np.concatenate([prob._cols, prob._lcols])
+        if prob._rc is None:
+            prob._rc = (np.concatenate([prob._rows, prob._lrows]),
+                        np.concatenate([prob._cols, prob._lcols]))
+        self.rows, self.cols = prob._rc
         self.data = data
         self.shape = (self.N, self.N)
 
