@@ -308,7 +308,7 @@ class DropProblem:
         b0, V0b = 0.0, V
         b1 = self.V0 - V           # first guess: dV/dbeta = 1 at beta = 0
         vtol = _VTOL * self.V0
-        for _ in range(4):
+        for _ in range(8):   # superlinear: a 5 % start error (a coarse cap) needs about 6
             if abs(V0b - self.V0) <= vtol:
                 return s + b0 * d
             V1 = self.volume_only(s + b1 * d)
@@ -474,9 +474,12 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
     fallbacks = 0
     nfact = 0
     lu = None          # last factorisation, reused for chord steps near the minimum
+    big = prob.N >= _DENSE_N
     chord_ok = False
     for it in range(1, maxiter + 1):
-        chord = chord_ok and lu is not None and history and history[-1] < 1e-3
+        # chord steps only where a factorisation is dear: a dense one costs less than the
+        # extra iteration of the chord's linear convergence
+        chord = chord_ok and lu is not None and history and history[-1] < 1e-3 and big
         E, g, V, gV, hess = ev   # at s: from before the loop, or the accepted trial point
         p_ls = (g @ gV) / (gV @ gV)
         r = g - p_ls * gV
