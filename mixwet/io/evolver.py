@@ -89,7 +89,8 @@ import numpy as np
 from .._validate import choice
 from ..errors import InputError
 
-__all__ = ["fe_text", "write_fe", "groove_rings_needed"]
+__all__ = ["fe_text", "write_fe", "groove_rings_needed", "line_edges_command",
+           "contact_line_extents"]
 
 
 def _wenzel_angle(scene) -> float:
@@ -187,11 +188,14 @@ def _groove_exprs(scene, L, gamma, rho):
 def _start_mesh(scene, rings, delta=None):
     """Scaled (L = V^(1/3)) starting ring mesh of the export: the cap at the start angle
     solve_mesh uses, laid onto the grooves by z += f(y) u^2 (u the ring coordinate,
-    0 at the apex, 1 on the line) as solve_mesh does. Returns (mesh, groove or None)."""
+    0 at the apex, 1 on the line) as solve_mesh does, or centred on the stripe at
+    y = offset as solve_mesh does on stripes (the symmetric position: a start elsewhere
+    can send Evolver to another metastable state). Returns (mesh, groove or None)."""
     from ..wetting.mesh.build import build_from_profile, cap_profile
 
     L = float(scene.volume) ** (1.0 / 3.0)
     groove = None
+    y0 = 0.0
     if _is_grooved(scene.substrate):
         from ..wetting.mesh.substrates.grooves import GrooveSurface
 
@@ -202,9 +206,12 @@ def _start_mesh(scene, rings, delta=None):
     else:
         from ..wetting.mesh.solver import _wall_and_start
 
-        _, theta0, _ = _wall_and_start(scene, L, delta)
+        _, theta0, wextra = _wall_and_start(scene, L, delta)
+        y0 = wextra.get("y0", 0.0)
     r, z, _ = cap_profile(theta0, 1.0)
     m = build_from_profile(r, z, int(rings))
+    if y0:
+        m.X[:, 1] += y0
     if groove is not None:
         u2 = np.hypot(m.uv[:, 0], m.uv[:, 1]) ** 2
         m.X[:, 2] += groove.f(m.X[:, 1]) * u2
@@ -325,3 +332,82 @@ def write_fe(scene, path, **options) -> Path:
     p = Path(path)
     p.write_text(fe_text(scene, **options))
     return p
+
+
+def line_edges_command(quadratic: bool = False) -> str:
+    """Evolver command that prints every contact-line edge of the exported drop as one line
+    ``EDGE x1 y1 x2 y2 xm ym``: its end points and its midpoint (the midpoint vertex of the
+    quadratic model, ``M 2``; the chord midpoint in the linear model). Feed the rows to
+    :func:`contact_line_extents`.
+
+    Examples
+    --------
+    >>> "midv" in line_edges_command(True), "midv" in line_edges_command(False)
+    (True, False)
+    """
+    mid = ("vertex[ee.midv].x, vertex[ee.midv].y" if quadratic else
+           "(ee.vertex[1].x+ee.vertex[2].x)/2, (ee.vertex[1].y+ee.vertex[2].y)/2")
+    return ('foreach edge ee where on_constraint 1 do printf "EDGE %.15g %.15g %.15g %.15g '
+            '%.15g %.15g\\n", ee.vertex[1].x, ee.vertex[1].y, ee.vertex[2].x, ee.vertex[2].y, '
+            f"{mid};\n")
+
+
+def contact_line_extents(edges) -> tuple[float, float]:
+    """Base diameters (along x, along y) of a contact line given as Evolver edges, measured
+    as mixwet measures its own (:func:`mixwet.wetting.mesh.measure.footprint_and_angles`
+    on patterned substrates): the extent of the line where it crosses the footprint's centre
+    lines y = c_y and x = c_x, c the centre of the end points' bounding box.
+
+    Each edge is the quadratic through its end points A, B and midpoint M (Evolver's
+    quadratic model), P(t) = A + t (4M - 3A - B) + t^2 (2A + 2B - 4M), t in [0, 1]; with M
+    the chord midpoint this is the straight edge of the linear model. The maximum of the
+    end points alone (what ``max(vertex, y) - min(vertex, y)`` gives) is not this: Evolver's
+    line vertices slide along the line, so the extreme point usually falls between two
+    vertices (measured: 1.1e-5 relative low in the perpendicular diameter of the benchmark's
+    striped drop, 27937 vertices).
+
+    Parameters
+    ----------
+    edges : array_like (k, 6)
+        Rows x1 y1 x2 y2 xm ym [length], as printed by :func:`line_edges_command`.
+
+    Returns
+    -------
+    (float, float)
+        Diameters along x and along y [length].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 2 * np.pi, 7)     # six quadratic edges through points of the unit circle
+    >>> tm = 0.5 * (t[:-1] + t[1:])
+    >>> E = np.stack([np.cos(t[:-1]), np.sin(t[:-1]), np.cos(t[1:]), np.sin(t[1:]),
+    ...               np.cos(tm), np.sin(tm)], 1)
+    >>> [round(d, 6) for d in contact_line_extents(E)]   # the vertices alone span 1.732 in y
+    [2.0, 2.0]
+    """
+    S = np.asarray(edges, float)
+    if S.ndim != 2 or S.shape[1] != 6 or len(S) < 3:
+        raise InputError("edges", S.shape, "an array of shape (k, 6), k >= 3: x1 y1 x2 y2 xm ym")
+    A, B, M = S[:, 0:2], S[:, 2:4], S[:, 4:6]
+    P = np.concatenate([A, B])
+    c = 0.5 * (P.max(0) + P.min(0))
+    b1, b2 = 4 * M - 3 * A - B, 2 * A + 2 * B - 4 * M      # P(t) = A + b1 t + b2 t^2
+    out = []
+    for axis in (0, 1):
+        o = 1 - axis
+        c0, c1, c2 = A[:, o] - c[o], b1[:, o], b2[:, o]
+        disc = c1 * c1 - 4 * c2 * c0
+        ok = disc >= 0
+        q = -0.5 * (c1 + np.copysign(np.sqrt(np.where(ok, disc, 0.0)), c1))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ts = np.stack([q / c2, c0 / q], 1)          # the stable pair of roots
+        good = ok[:, None] & np.isfinite(ts) & (ts >= -1e-12) & (ts <= 1 + 1e-12)
+        k, j = np.nonzero(good)
+        tt = ts[k, j]
+        v = A[k, axis] + tt * (b1[k, axis] + tt * b2[k, axis])
+        if v.size < 2:
+            raise InputError("edges", "a line that does not cross its centre lines",
+                             "a closed contact line around its centre")
+        out.append(float(v.max() - v.min()))
+    return out[0], out[1]

@@ -10,7 +10,7 @@ import pytest
 
 from mixwet.cli import main
 from mixwet.errors import InputError
-from mixwet.io.evolver import fe_text, write_fe
+from mixwet.io.evolver import contact_line_extents, fe_text, line_edges_command, write_fe
 from mixwet.wetting.mesh import solve_mesh
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile
 from mixwet.wetting.mesh.newton import DropProblem
@@ -21,6 +21,13 @@ from mixwet.wetting.substrate import Grooved, Striped
 FLAT_G = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0, density=1.0, gravity=1.0)
 STRIPED = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
                 substrate=Striped(period=0.5, width=0.25, contact_angle=75.0))
+# the benchmark's striped scene (benchmarks/bench_mesh.py): one wettable stripe about as wide
+# as the drop, edges smoothed over 0.3, so that the minimum near the start is unique and
+# resolved by both codes' meshes; and a stripe off the origin
+WIDE = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+             substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
+WIDE_DELTA = 0.3
+OFFSET = STRIPED.replace(substrate=Striped(period=0.5, width=0.25, contact_angle=75.0, offset=0.3))
 
 _PRINT = ('cx := avg(vertex where on_constraint 1, x); cy := avg(vertex where on_constraint 1, y);\n'
           'printf "RESULT %.15f %.15f\\n", total_energy, '
@@ -67,14 +74,42 @@ def test_evolver_energy_of_exported_mesh_matches(tmp_path):
     # The exported functional is the one mixwet minimises: on the same (starting) mesh
     # both programs' energies agree to quadrature-level precision (both 6-point Gauss on
     # the contact line; 1e-9 leaves room for Evolver's 15-digit printing and sum order).
-    for scene in (FLAT_G, STRIPED):
-        fe = write_fe(scene, tmp_path / "s.fe", rings=6)
+    # The start mesh sits where solve_mesh puts it: centred on the stripe at y = offset.
+    for scene, delta in ((FLAT_G, None), (STRIPED, None), (WIDE, WIDE_DELTA), (OFFSET, None)):
+        fe = write_fe(scene, tmp_path / "s.fe", rings=6, delta=delta)
         (E_se, _), = _evolver(tmp_path, fe, _PRINT + "q\n", scene.bond_number > 0)
-        wall, th, _ = _wall_and_start(scene, 1.0, None)
+        wall, th, wextra = _wall_and_start(scene, 1.0, delta)
         r, z, _ = cap_profile(th)
         m = build_from_profile(r, z, 6)
+        m.X[:, 1] += wextra.get("y0", 0.0)
         pr = DropProblem(m.X, m.D, m.T, m.line, scene.bond_number, wall, 1.0)
         assert E_se == pytest.approx(pr.parts(np.zeros(pr.N))["E"], rel=1e-9)
+
+
+def test_striped_export_starts_centred_on_the_stripe():
+    # solve_mesh centres the drop on the stripe at y = offset (the symmetric position); the
+    # export must start there too, or Evolver may settle in another metastable state
+    t = fe_text(OFFSET, rings=4)
+    rows = [ln.split() for ln in t.split("\nvertices\n")[1].split("\nedges\n")[0].splitlines()
+            if ln.endswith("constraint 1")]
+    y = np.array([float(v[2]) for v in rows])
+    assert len(y) == 24 and 0.5 * (y.max() + y.min()) == pytest.approx(0.3, abs=1e-12)
+
+
+def test_contact_line_extents_of_straight_edges_is_mixwets_measure():
+    # linear model: the midpoint is the chord midpoint, and the extents through the centre
+    # lines are mixwet's own _extent of the polygon (same definition, to round-off)
+    from mixwet.wetting.mesh.measure import _extent
+
+    r = solve_mesh(WIDE, rings=4, delta=WIDE_DELTA, extrapolate=False)
+    P = r.extra["contact_line"][:, :2]
+    Q = np.roll(P, -1, axis=0)
+    E = np.concatenate([P, Q, 0.5 * (P + Q)], 1)
+    c = 0.5 * (P.max(0) + P.min(0))
+    d = contact_line_extents(E)
+    assert d == pytest.approx((_extent(P, 0, c[1]), _extent(P, 1, c[0])), rel=1e-14)
+    with pytest.raises(InputError, match="edges"):
+        contact_line_extents(E[:, :4])
 
 
 @pytest.mark.evolver
@@ -91,6 +126,45 @@ def test_evolver_runs_export_to_the_same_answer(tmp_path):
     assert E_se == pytest.approx(r.energy, rel=1e-4)
     # and both sit on the axisymmetric reference (surface-evolver.md: a = 1.0252405886)
     assert a_se == pytest.approx(1.0252405886, rel=1e-4)
+
+
+@pytest.mark.evolver
+@needs_evolver
+def test_evolver_runs_striped_export_to_mixwets_answer(tmp_path):
+    # The benchmark's striped drop: Evolver refines the 2-ring export three times in the linear
+    # model (g 5; hessian; hessian each), goes quadratic (3169 points) and reports, refines
+    # once more (12481 points) and reports again. Diameters through the footprint centre from
+    # the contact-line edges, as mixwet measures its own (contact_line_extents).
+    fe = write_fe(WIDE, tmp_path / "w.fe", rings=2, delta=WIDE_DELTA)
+    rep = ('printf "RESULT %.15f 0\\n", total_energy;\n' + line_edges_command(True))
+    cmd = ("for ( lev := 1 ; lev <= 3 ; lev += 1 ) { r; g 5; hessian; hessian; }\nM 2\n"
+           "hessian; hessian; hessian;\n" + rep + "r; hessian; hessian; hessian;\n" + rep + "eigenprobe 0\nq\n")
+    (tmp_path / "run.cmd").write_text(cmd)
+    out = subprocess.run(["evolver", "-x", "-Q", "-f", "run.cmd", fe.name], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=300).stdout
+    blocks = out.split("RESULT")[1:]
+    assert len(blocks) == 2, out[-2000:]
+    se = []
+    for b in blocks:
+        E = float(b.split()[0])
+        edges = [list(map(float, ln.split()[1:])) for ln in b.splitlines() if ln.startswith("EDGE")]
+        se.append(np.array([E, *contact_line_extents(edges)]))
+    # a strict local minimum: the quadratic model's Hessian has no negative eigenvalue
+    assert re.search(r"Eigencounts:\s+0 <", out), out[-1000:]
+    # Evolver's last refinement changes energy and diameters by < 2e-6 (measured 1.6e-7,
+    # 3.6e-7, 7.8e-7): its r4 answer is converged far below mixwet's error here
+    change = np.abs(se[1] / se[0] - 1)
+    assert np.all(change < 2e-6), change
+    # mixwet at 24 rings (levels 12/24/48), extrapolated: within its own error estimate of
+    # Evolver's answer (measured errors: energy 1.3e-6, D_par 7.2e-5, D_perp 1.5e-6, against
+    # an estimate of 9.6e-5), and that estimate is small (< 1.5e-4) so the check has teeth
+    r = solve_mesh(WIDE, rings=24, delta=WIDE_DELTA)
+    mx = np.array([r.energy, r.base_diameter_parallel, r.base_diameter_perpendicular])
+    assert r.error_estimate < 1.5e-4
+    assert np.all(np.abs(mx / se[1] - 1) <= r.error_estimate + 2 * change), (mx, se[1])
+    # the anisotropy the stripe causes (D_par / D_perp - 1 = 0.21) agrees to 1e-4 relative
+    assert r.aspect_ratio == pytest.approx(se[1][1] / se[1][2], rel=1e-4)
+    assert r.aspect_ratio - 1 > 0.2
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # meshio STL reader size check
