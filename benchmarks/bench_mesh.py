@@ -1,28 +1,38 @@
 """Mesh-tier benchmark against Surface Evolver, both measured in this one run.
 
-Run (one command, about a minute on 2 cores):
+Run (one command, about two minutes on 2 cores):
 
     python benchmarks/bench_mesh.py --out bench-report/mesh
 
 Scenes (V = 1, gamma = 1, theta = 60 deg): rho g / gamma = 0 (exact spherical cap) and 1
 (axisymmetric Young-Laplace reference of ../shared/reference/surface-evolver.md), and a
-chemically striped substrate exported by mixwet as an Evolver datafile.
+chemically striped substrate exported by mixwet as an Evolver datafile (one 50 deg stripe
+of width 1 centred under the drop, period 3, edges smoothed over 0.3: see STRIPED below for
+why this scene), with its base diameters parallel and perpendicular to the stripes.
 
 Timing: mixwet's ``solve_mesh`` is timed inside this process (perf_counter around the
 call, after one warm-up call so scipy's import is not counted); Evolver by its own
 ``clock`` inside its command file (process start not counted). Both best of ``--repeat``.
 For each accuracy level 1e-3, 1e-4, 1e-5 the report gives the cheapest run of each that
-reaches it in relative base-radius error and the ratio mixwet time / Evolver best-mode
-time (goal <= 1), and the exponent of cost against vertex count (log-log fit).
+reaches it in relative base-radius error (striped: the larger of the two base-diameter
+errors) and the ratio mixwet time / Evolver best-mode time (goal <= 1), and the exponent
+of cost against vertex count (log-log fit).
 
-Writes ``mesh_runs.csv``, ``ratios.csv``, ``striped.csv``, ``summary.md`` and
-``time_vs_error.png`` (if matplotlib is installed) to ``--out``.
+The striped reference has no closed form: it is the Richardson limit of Evolver's finest
+quadratic runs (observed order), checked against the Richardson limit of mixwet's own
+finest extrapolated runs; both limits, their distance and the runs that serve only them
+are in the report.
+
+Writes ``mesh_runs.csv``, ``ratios.csv``, ``striped.csv``, ``striped_ratios.csv``,
+``striped_reference.json``, ``summary.md``, ``time_vs_error.png`` and
+``striped_time_vs_error.png`` (if matplotlib is installed) to ``--out``.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import shutil
 import subprocess
@@ -36,7 +46,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from mixwet.io.evolver import write_fe  # noqa: E402
+from mixwet.io.evolver import contact_line_extents, line_edges_command, write_fe  # noqa: E402
 from mixwet.wetting.mesh import solve_mesh  # noqa: E402
 from mixwet.wetting.scene import Scene  # noqa: E402
 from mixwet.wetting.substrate import Striped  # noqa: E402
@@ -142,27 +152,235 @@ def exponents(rows):
     return res
 
 
+# ---------------------------------------------------------------- the striped scene
+# A drop centred on one wettable stripe about as wide as the drop: base (scene) angle 60
+# deg, stripe 50 deg, width 1, period 3 (the next stripe begins 2.5 from the centre,
+# beyond the footprint), edges smoothed over DELTA = 0.3 (C2 smoothstep, both codes).
+# The contact line crosses each of the two stripe edges twice, transversally; the
+# centred, mirror-symmetric state both codes start next to is a strict local minimum
+# (Evolver's quadratic Hessian has index 0 there; a wettable stripe pulls an off-centre
+# drop back). Why not the narrow stripes of period 0.5 the first version used: there the
+# line crosses ~16 edges smoothed over 0.025, below the contact-line vertex spacing (0.06
+# at 817 vertices), so the discrete energy has mesh-scale pinning states: Evolver's
+# Hessian had index 2, its diameters jumped by 1 % between refinements and the linear
+# model blew up at its fifth refinement.
+STRIPED = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+                substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
+DELTA = 0.3
+STRIPED_LABEL = ("theta 60 deg, one 50 deg stripe of width 1 under the drop (period 3), edges "
+                 "smoothed over 0.3; V = 1, gamma = 1, no gravity")
+ST_RINGS = (4, 6, 8, 10, 12, 16, 20, 24, 32, 48, 64)
+ST_REF_RINGS = (32, 48, 64)          # mixwet's own limit: Richardson over its finest runs
+# Evolver: the export at 2 and 3 rings (19 / 37 vertices), the flat scenes' protocol
+ST_SE_RUNS = ([(2, "linear", k) for k in (1, 2, 3, 4, 5)] + [(3, "linear", k) for k in (1, 2, 3, 4)]
+              + [(2, "quadratic", k) for k in (1, 2, 3, 4)] + [(3, "quadratic", k) for k in (1, 2, 3)])
+ST_SE_REF = [(2, "quadratic", k) for k in (3, 4, 5)]   # Evolver's own limit; r5 only for it
+
+
+def _hessian_warnings(out: str, skip_line: int) -> int:
+    """'not positive definite' warnings of Evolver's output, except those its report
+    attributes to command-file line ``skip_line`` (the eigenprobe)."""
+    n, line = 0, None
+    for ln in out.splitlines():
+        if " Line " in ln and ln.rstrip().endswith(":"):
+            try:
+                line = int(ln.rstrip(":").split()[-1])
+            except ValueError:
+                line = None
+        elif "not positive definite" in ln and line != skip_line:
+            n += 1
+    return n
+
+
+def evolver_striped(fe: Path, model: str, levels: int, probe: bool):
+    """The flat scenes' command template on the exported striped drop; the diameters from
+    the contact-line edges (quadratic in the quadratic model), as mixwet measures its own."""
+    quad = model == "quadratic"
+    cmd = ["t0 := clock",
+           f"for ( lev := 1 ; lev <= {levels} ; lev += 1 ) {{ r; g 5; hessian; hessian; }}",
+           *(["M 2", "hessian; hessian; hessian;"] if quad else []),
+           'printf "RESULT %d %.15f %.15f %.15f\\n", vertex_count, total_energy, body[1].volume, clock-t0;',
+           line_edges_command(quad).rstrip("\n")]
+    probe_line = len(cmd) + 1
+    cmd += (["eigenprobe 0"] if probe else []) + ["q", ""]
+    exe = shutil.which("evolver")
+    (fe.parent / "run.cmd").write_text("\n".join(cmd))
+    proc = subprocess.run([exe, "-x", "-Q", "-f", "run.cmd", fe.name], cwd=fe.parent, capture_output=True,
+                          text=True, timeout=900)
+    out = proc.stdout + proc.stderr
+    res = [ln.split()[1:] for ln in out.splitlines() if ln.startswith("RESULT")]
+    edges = [[float(v) for v in ln.split()[1:]] for ln in out.splitlines() if ln.startswith("EDGE")]
+    eig = [ln.split(":")[1].split(",")[0].split()[0] for ln in out.splitlines() if ln.startswith("Eigencounts")]
+    n, E, V, clock = res[-1]
+    dpar, dper = contact_line_extents(edges)
+    return dict(vertices=int(n), energy=float(E), volume=float(V), clock=float(clock), d_parallel=dpar,
+                d_perpendicular=dper, hessian_warnings=_hessian_warnings(out, probe_line),
+                hessian_index=int(eig[0]) if eig else None)
+
+
+def _limit_halving(vals):
+    """Richardson limit of a sequence on meshes halving h (three values): observed order
+    p = log2(|d1| / |d2|) of the last two differences; (limit, p, |limit - last|), or the
+    last value with the last change as its error if the differences do not contract."""
+    a, b, c = vals
+    d1, d2 = b - a, c - b
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1):
+        return c, math.nan, abs(d2)
+    p = math.log2(abs(d1) / abs(d2))
+    lim = c + d2 / (2 ** p - 1)
+    return lim, p, abs(lim - c)
+
+
+def _limit_rings(ns, vals):
+    """Richardson limit of a sequence at ring counts ns (h ~ 1/n, not halving): the order p
+    that fits the three values, solved by bisection on [0.5, 8]; as _limit_halving."""
+    (n0, n1, n2), (a, b, c) = ns, vals
+    d1, d2 = b - a, c - b
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0:
+        return c, math.nan, abs(d2)
+    f = lambda p: (n0 ** -p - n1 ** -p) / (n1 ** -p - n2 ** -p) - d1 / d2  # noqa: E731
+    lo, hi = 0.5, 8.0
+    if f(lo) * f(hi) > 0:
+        return c, math.nan, abs(d2)
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
+    p = 0.5 * (lo + hi)
+    lim = c + d2 * n2 ** -p / (n1 ** -p - n2 ** -p)
+    return lim, p, abs(lim - c)
+
+
 def bench_striped(repeat: int, have_se: bool):
-    """Striped scene exported to Evolver; both codes' base diameters and times."""
-    scene = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
-                  substrate=Striped(period=0.5, width=0.25, contact_angle=75.0))
+    """Both codes on the striped scene at several resolutions; the reference diameters from
+    each code's own Richardson limit. Returns (runs, reference)."""
     rows = []
-    for n in (8, 16, 32):
-        t, r = best_of(lambda n=n: solve_mesh(scene, rings=n), repeat)
-        rows.append(dict(code="mixwet", mode=f"extrapolated n={n}", vertices=r.extra["vertices"][-1],
-                         d_parallel=r.base_diameter_parallel, d_perpendicular=r.base_diameter_perpendicular,
-                         energy=r.energy, estimate=r.error_estimate, seconds=t, hessian_warnings=0))
+    solve_mesh(STRIPED, rings=4, delta=DELTA)   # warm-up
+    for n in ST_RINGS:
+        t, r = best_of(lambda n=n: solve_mesh(STRIPED, rings=n, delta=DELTA), repeat)
+        rows.append(dict(code="mixwet", mode=f"extrapolated n={n}", vertices=sum(r.extra["vertices"]),
+                         finest_vertices=r.extra["vertices"][-1], d_parallel=r.base_diameter_parallel,
+                         d_perpendicular=r.base_diameter_perpendicular, energy=r.energy,
+                         estimate=r.error_estimate, seconds=t, hessian_warnings=0, hessian_index=None,
+                         reference_only=False))
+    mref = {n: next(r for r in rows if r["mode"] == f"extrapolated n={n}") for n in ST_REF_RINGS}
+    ref = {"mixwet_runs": [f"extrapolated n={n}" for n in ST_REF_RINGS],
+           "mixwet_finest_estimate": mref[ST_REF_RINGS[-1]]["estimate"]}
+    for k in ("d_parallel", "d_perpendicular"):
+        lim, p, err = _limit_rings(ST_REF_RINGS, [mref[n][k] for n in ST_REF_RINGS])
+        ref[f"mixwet_{k}"], ref[f"mixwet_{k}_order"], ref[f"mixwet_{k}_uncertainty"] = lim, p, err
     if have_se:
         with tempfile.TemporaryDirectory() as d:
-            fe = write_fe(scene, Path(d) / "striped.fe", rings=8)
-            step = "g 20; hessian_seek; hessian; hessian;\n"
-            cmd = "t0 := clock\n" + step + _SE_PRINT + ("r; " + step + _SE_PRINT) * 2 + "q\n"
-            res, warn = _evolver(fe, cmd, False)
-            for k, (n, E, _a, _h, dx, dy, clock) in enumerate(res):
-                rows.append(dict(code="evolver", mode=f"linear r{k} (exported)", vertices=int(n), d_parallel=dx,
-                                 d_perpendicular=dy, energy=E, estimate=math.nan, seconds=clock,
-                                 hessian_warnings=warn))
-    return rows
+            fes = {}
+            for k in sorted({s for s, _, _ in ST_SE_RUNS + ST_SE_REF}):
+                (Path(d) / f"start{k}").mkdir()
+                fes[k] = write_fe(STRIPED, Path(d) / f"start{k}" / "striped.fe", rings=k, delta=DELTA)
+            seref = {}
+            for start, model, lev in ST_SE_RUNS + [r for r in ST_SE_REF if r not in ST_SE_RUNS]:
+                only_ref = (start, model, lev) not in ST_SE_RUNS
+                best = None
+                for i in range(1 if only_ref else repeat):
+                    o = evolver_striped(fes[start], model, lev, probe=(i == 0 and not only_ref))
+                    if best is None or o["clock"] < best["clock"]:
+                        best = dict(o, hessian_index=o["hessian_index"] if best is None else best["hessian_index"])
+                row = dict(code="evolver", mode=f"{model} r{lev} (from {start} rings)", vertices=best["vertices"],
+                           finest_vertices=best["vertices"], d_parallel=best["d_parallel"],
+                           d_perpendicular=best["d_perpendicular"], energy=best["energy"], estimate=math.nan,
+                           seconds=best["clock"], hessian_warnings=best["hessian_warnings"],
+                           hessian_index=best["hessian_index"], reference_only=only_ref)
+                rows.append(row)
+                if (start, model, lev) in ST_SE_REF:
+                    seref[lev] = row
+            levs = [k for _, _, k in ST_SE_REF]
+            ref["evolver_runs"] = [seref[k]["mode"] for k in levs]
+            for k in ("d_parallel", "d_perpendicular"):
+                lim, p, err = _limit_halving([seref[j][k] for j in levs])
+                ref[f"evolver_{k}"], ref[f"evolver_{k}_order"], ref[f"evolver_{k}_uncertainty"] = lim, p, err
+    # the reference: Evolver's limit where Evolver ran (its finest run then serves only the
+    # limit), else mixwet's (and then mixwet's finest run serves only the limit)
+    src = "evolver" if have_se else "mixwet"
+    ref["source"] = src
+    if src == "mixwet":
+        mref[ST_REF_RINGS[-1]]["reference_only"] = True
+    for k in ("d_parallel", "d_perpendicular"):
+        ref[k] = ref[f"{src}_{k}"]
+        if have_se:
+            ref[f"{k}_codes_apart"] = abs(ref[f"mixwet_{k}"] / ref[f"evolver_{k}"] - 1)
+    ref["uncertainty"] = max(ref[f"{src}_{k}_uncertainty"] / ref[k] for k in ("d_parallel", "d_perpendicular"))
+    for r in rows:
+        r["error_parallel"] = abs(r["d_parallel"] / ref["d_parallel"] - 1)
+        r["error_perpendicular"] = abs(r["d_perpendicular"] / ref["d_perpendicular"] - 1)
+        r["error"] = max(r["error_parallel"], r["error_perpendicular"])
+    return rows, ref
+
+
+def striped_ratios(rows, ref):
+    """Cheapest run of each code reaching each level: error plus the reference's own
+    uncertainty at most the level (runs that serve only the reference excluded)."""
+    out = []
+    for lvl in LEVELS:
+        def cheapest(code, lvl=lvl):
+            ok = [r for r in rows if r["code"] == code and not r["reference_only"]
+                  and r["error"] + ref["uncertainty"] <= lvl]
+            return min(ok, key=lambda r: r["seconds"]) if ok else None
+        m, e = cheapest("mixwet"), cheapest("evolver")
+        out.append(dict(level=lvl, mixwet_mode=m["mode"] if m else "not reached",
+                        mixwet_s=m["seconds"] if m else math.nan,
+                        evolver_mode=e["mode"] if e else "not reached", evolver_s=e["seconds"] if e else math.nan,
+                        ratio=(m["seconds"] / e["seconds"]) if (m and e) else math.nan))
+    return out
+
+
+def _g(v, fmt):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(v)
+
+
+def striped_summary(st, ref, rat):
+    """Markdown lines of the striped section."""
+    L = ["", f"## Striped scene ({STRIPED_LABEL}; exported .fe for Evolver)", "",
+         "Diameters are the contact line's extents through the footprint centre (parallel: along the stripes), "
+         "Evolver's from its contact-line edges (quadratic edges in the quadratic model). Error: the larger "
+         "relative error of the two diameters against the reference below.", "",
+         "Reference (Richardson over each code's own finest runs, observed order):", ""]
+    for code, runs in (("mixwet", ref["mixwet_runs"]), ("evolver", ref.get("evolver_runs"))):
+        if f"{code}_d_parallel" not in ref:
+            continue
+        L.append(f"* {code} ({', '.join(runs)}): D parallel {ref[f'{code}_d_parallel']:.8f} "
+                 f"(order {_g(ref[f'{code}_d_parallel_order'], '{:.2f}')}, +- {ref[f'{code}_d_parallel_uncertainty']:.1e}), "
+                 f"D perpendicular {ref[f'{code}_d_perpendicular']:.8f} "
+                 f"(order {_g(ref[f'{code}_d_perpendicular_order'], '{:.2f}')}, "
+                 f"+- {ref[f'{code}_d_perpendicular_uncertainty']:.1e})")
+    L.append(f"* mixwet's own error estimate of its finest run: {ref['mixwet_finest_estimate']:.1e}")
+    if "d_parallel_codes_apart" in ref:
+        L.append(f"* the two codes' limits differ by {ref['d_parallel_codes_apart']:.1e} (parallel) and "
+                 f"{ref['d_perpendicular_codes_apart']:.1e} (perpendicular), relative")
+    L += [f"* reference used: {ref['source']}'s limit (D parallel {ref['d_parallel']:.8f}, "
+          f"D perpendicular {ref['d_perpendicular']:.8f}, relative uncertainty {ref['uncertainty']:.1e}); "
+          "a run reaches a level when its error plus that uncertainty is at most the level; the run that "
+          "only serves the reference (marked 'ref') is no candidate", "",
+          "| level | mixwet run | mixwet s | Evolver run | Evolver s | ratio |", "|---|---|---|---|---|---|"]
+    for r in rat:
+        for code in ("mixwet", "evolver"):
+            if r[f"{code}_mode"] == "not reached":
+                c = [x for x in st if x["code"] == code and not x["reference_only"]]
+                if c:
+                    b = min(c, key=lambda x: x["error"])
+                    r = dict(r, **{f"{code}_mode": f"not reached (best: {b['mode']}, {b['error']:.1e} in "
+                                                   f"{b['seconds']:.3g} s)"})
+        L.append(f"| {r['level']:.0e} | {r['mixwet_mode']} | {_g(r['mixwet_s'], '{:.3g}')} | {r['evolver_mode']} | "
+                 f"{_g(r['evolver_s'], '{:.3g}')} | {_g(r['ratio'], '{:.2f}')} |")
+    L += ["", "| code | run | vertices | D parallel | D perpendicular | err par | err perp | energy | s | "
+          "Hessian warnings | Hessian index |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in st:
+        L.append(f"| {r['code']} | {r['mode']}{' (ref)' if r['reference_only'] else ''} | {r['vertices']} | "
+                 f"{r['d_parallel']:.8f} | {r['d_perpendicular']:.8f} | {r['error_parallel']:.1e} | "
+                 f"{r['error_perpendicular']:.1e} | {r['energy']:.10f} | {r['seconds']:.4f} | "
+                 f"{r['hessian_warnings']} | {_g(r['hessian_index'], '{:d}')} |")
+    L += ["", "Hessian index: Evolver's count of negative eigenvalues at the end (`eigenprobe 0`, first repeat); "
+          "Hessian warnings: its 'not positive definite' warnings during the solve. Both come from the linear "
+          "model's lowest mode, the translation along the stripes (neutral in the continuum): measured -4.9e-3, "
+          "-1.7e-3, -5.1e-4 at 217, 817, 3169 vertices (falling as h^2), positive in the quadratic model "
+          "(1.2e-4, 1.9e-5, 2.6e-6), whose index 0 makes the state a strict local minimum."]
+    return L
 
 
 def _csv(path, rows):
@@ -185,10 +403,13 @@ def main(argv=None):
     rows = bench_flat(a.repeat, have_se)
     rat = ratios(rows)
     exps = exponents(rows)
-    st = bench_striped(a.repeat, have_se)
+    st, st_ref = bench_striped(a.repeat, have_se)
+    st_rat = striped_ratios(st, st_ref)
     _csv(out / "mesh_runs.csv", rows)
     _csv(out / "ratios.csv", rat)
     _csv(out / "striped.csv", st)
+    _csv(out / "striped_ratios.csv", st_rat)
+    (out / "striped_reference.json").write_text(json.dumps(dict(st_ref, scene=STRIPED_LABEL), indent=1) + "\n")
     L = ["# Mesh tier vs Surface Evolver (one run)", "",
          f"Evolver available: {have_se}. Times: mixwet perf_counter in-process, Evolver `clock`; "
          f"best of {a.repeat}.", "",
@@ -204,28 +425,7 @@ def main(argv=None):
     for r in rows:
         L.append(f"| {r['c']:g} | {r['code']} | {r['mode']} | {r['vertices']} | {r['error']:.2e} | "
                  f"{r['estimate']:.1e} | {r['seconds']:.4f} |")
-    L += ["", "## Striped scene (theta 60 / stripes 75 deg, period 0.5, width 0.25; exported .fe for Evolver)", "",
-          "| code | run | vertices | D parallel | D perpendicular | energy | s | Evolver Hessian warnings |",
-          "|---|---|---|---|---|---|---|---|"]
-    for r in st:
-        L.append(f"| {r['code']} | {r['mode']} | {r['vertices']} | {r['d_parallel']:.6f} | "
-                 f"{r['d_perpendicular']:.6f} | {r['energy']:.8f} | {r['seconds']:.4f} | {r['hessian_warnings']} |")
-    ref = [r for r in st if r["code"] == "mixwet"][-1]
-    L += ["", "Striped: relative base-diameter error against mixwet's finest run (no independent "
-          "reference exists for this scene; the finest run's own estimate is "
-          f"{ref['estimate']:.1e}), and the cheapest run of each code reaching each level:", "",
-          "| level | mixwet run | mixwet s | Evolver run | Evolver s | ratio |", "|---|---|---|---|---|---|"]
-    for r in st:
-        r["error"] = max(abs(r["d_parallel"] / ref["d_parallel"] - 1),
-                         abs(r["d_perpendicular"] / ref["d_perpendicular"] - 1))
-    for lvl in LEVELS:
-        cand = {c: [r for r in st if r["code"] == c and r["error"] <= lvl and r is not ref]
-                for c in ("mixwet", "evolver")}
-        m = min(cand["mixwet"], key=lambda r: r["seconds"]) if cand["mixwet"] else None
-        e = min(cand["evolver"], key=lambda r: r["seconds"]) if cand["evolver"] else None
-        L.append(f"| {lvl:.0e} | {m['mode'] if m else '-'} | {m['seconds'] if m else math.nan:.3g} | "
-                 f"{e['mode'] if e else 'not reached'} | {e['seconds'] if e else math.nan:.3g} | "
-                 f"{(m['seconds'] / e['seconds']) if (m and e) else math.nan:.2f} |")
+    L += striped_summary(st, st_ref, st_rat)
     (out / "summary.md").write_text("\n".join(L) + "\n")
     try:
         import matplotlib
@@ -248,6 +448,22 @@ def main(argv=None):
         axs[0].set_ylabel("solve time [s]")
         fig.tight_layout()
         fig.savefig(out / "time_vs_error.png", dpi=120)
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        for code, mode, mk in (("mixwet", "extrapolated", "o-"), ("evolver", "linear", "s--"),
+                               ("evolver", "quadratic", "s--")):
+            for start in ((None,) if code == "mixwet" else (2, 3)):
+                pts = [r for r in st if r["code"] == code and r["mode"].startswith(mode) and not r["reference_only"]
+                       and (start is None or r["mode"].endswith(f"(from {start} rings)"))]
+                if pts:
+                    ax.loglog([r["error"] for r in pts], [r["seconds"] for r in pts], mk,
+                              label=f"{code} {mode}" + ("" if start is None else f", {start}-ring start"))
+        ax.set_xlabel("relative error of base diameters (max of the two)")
+        ax.set_ylabel("solve time [s]")
+        ax.set_title("striped scene")
+        ax.invert_xaxis()
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / "striped_time_vs_error.png", dpi=120)
     except ImportError:
         pass
     print((out / "summary.md").read_text())
