@@ -69,6 +69,19 @@ def render(h: dict) -> str:
         L.append("* Mesh tier time over Surface Evolver's best run at equal base-radius error (< 1: mixwet "
                  "faster): " + ", ".join(f"{r['level']:.0e} (rho g/gamma = {r['rho_g_over_gamma']:g}) "
                                          f"{r['ratio_mixwet_over_evolver']:.2f}" for r in rs) + ".")
+        st = h.get("mesh_vs_evolver_striped")    # absent from reports made before it existed
+        if st:
+            def level(r):
+                if r["ratio_mixwet_over_evolver"] is not None:
+                    return f"{r['level']:.0e} {r['ratio_mixwet_over_evolver']:.2f}"
+                who = [c for c in ("mixwet", "evolver") if r[c] == "not reached"]
+                return f"{r['level']:.0e} not reached by {' or '.join(who) or 'either'}"
+            apart = (f"; the two codes' own limits are {st['codes_apart']:.0e} apart"
+                     if st["codes_apart"] is not None else "")
+            L.append(f"* Striped scene exported to Evolver ({st['scene']}): mesh tier time over Evolver's best "
+                     f"run at equal base-diameter error (the larger of the parallel and perpendicular errors, "
+                     f"against {st['reference']}'s Richardson limit{apart}): "
+                     + ", ".join(level(r) for r in st["ratios"]) + ".")
         L.append("* Mesh cost growth, time ~ vertices^p: "
                  + ", ".join(f"{k} p = {p:.2f}" for k, p in h["mesh_cost_exponents"].items()) + ".")
     if "tiers" in h:

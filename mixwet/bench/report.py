@@ -75,7 +75,24 @@ def _h_mesh(res):
     return {"mesh_vs_evolver": [{"rho_g_over_gamma": r["c"], "level": r["level"], "mixwet": r["mixwet_mode"],
                                  "evolver": r["evolver_mode"], "ratio_mixwet_over_evolver": r["ratio"]}
                                 for r in m["ratios"]],
-            "mesh_cost_exponents": m["exponents"]}
+            "mesh_cost_exponents": m["exponents"], **_h_striped(m)}
+
+
+def _num(v):
+    """A finite float, or None (JSON has no NaN): a level one code did not reach."""
+    return v if isinstance(v, float) and v == v else None
+
+
+def _h_striped(m):
+    """The striped scene's equal-error ratios (absent in reports from before they existed)."""
+    if "striped_ratios" not in m:
+        return {}
+    ref = m["striped_reference"]
+    apart = [ref[k] for k in ("d_parallel_codes_apart", "d_perpendicular_codes_apart") if k in ref]
+    return {"mesh_vs_evolver_striped": {
+        "scene": ref["scene"], "reference": ref["source"], "codes_apart": max(apart) if apart else None,
+        "ratios": [{"level": r["level"], "mixwet": r["mixwet_mode"], "evolver": r["evolver_mode"],
+                    "ratio_mixwet_over_evolver": _num(r["ratio"])} for r in m["striped_ratios"]]}}
 
 
 def _h_tiers(res):
@@ -170,7 +187,8 @@ def write_report(out, res: dict) -> Path:
     m = res.get("mesh", {})
     if "ratios" in m:
         L += [f"`benchmarks/bench_mesh.py {m['args']}` ({m['seconds']:.0f} s). Error of the base radius against "
-              "the exact cap (rho g/gamma = 0) and the axisymmetric reference (rho g/gamma = 1); "
+              "the exact cap (rho g/gamma = 0) and the axisymmetric reference (rho g/gamma = 1); on the "
+              "striped scene, of the base diameters against the Richardson limit named in its section; "
               "Surface Evolver timed by its own clock in the same run.", "",
               "Cost growth with vertex count (slope of log time against log vertices, runs with >= 700 "
               "vertices, recomputed here from `mesh/mesh_runs.csv`):", ""]

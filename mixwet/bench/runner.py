@@ -178,6 +178,9 @@ def _step_mesh(out: Path, quick: bool, res: dict):
     if rc == 0:
         runs = _read_csv(d / "mesh_runs.csv")
         res["mesh"]["ratios"] = _read_csv(d / "ratios.csv")
+        if (d / "striped_ratios.csv").exists() and (d / "striped_reference.json").exists():
+            res["mesh"]["striped_ratios"] = _read_csv(d / "striped_ratios.csv")
+            res["mesh"]["striped_reference"] = json.loads((d / "striped_reference.json").read_text())
         res["mesh"]["exponents"] = _cost_exponents(runs)
         res["mesh"]["runs"] = runs
         _plot_mesh_cost(out / "mesh_cost.png", runs)

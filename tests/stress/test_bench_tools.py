@@ -89,3 +89,35 @@ def test_readme_section_matches_the_committed_report():
     assert rs.START in readme.read_text()
     assert (report / "headline.json").exists()
     assert rs.main([str(report), "--readme", str(readme), "--check"]) == 0
+
+
+def test_striped_ratios_reach_the_headline_and_the_readme(tmp_path):
+    # the mesh step's striped results (as mixwet.bench.runner._step_mesh reads them from
+    # bench_mesh.py's striped_ratios.csv / striped_reference.json) reach headline.json, a level
+    # one code did not reach becomes null (JSON has no NaN), and the README line names who
+    # did not reach it; the numbers here are placeholders of the right shape, not measurements
+    res = _fake_results()
+    res["errors"] = {}
+    nan = float("nan")
+    res["mesh"] = {"rc": 0, "seconds": 1.0, "args": "--repeat 1", "exponents": {"mixwet rho g/gamma=0": 1.0},
+                   "ratios": [{"c": 0.0, "level": 1e-3, "mixwet_mode": "extrapolated n=4",
+                               "evolver_mode": "quadratic r1", "ratio": 0.5}],
+                   "striped_ratios": [{"level": 1e-3, "mixwet_mode": "extrapolated n=8", "mixwet_s": 2.0,
+                                       "evolver_mode": "quadratic r1 (from 2 rings)", "evolver_s": 1.0, "ratio": 2.0},
+                                      {"level": 1e-5, "mixwet_mode": "not reached", "mixwet_s": nan,
+                                       "evolver_mode": "quadratic r3 (from 2 rings)", "evolver_s": 1.0,
+                                       "ratio": nan}],
+                   "striped_reference": {"scene": "test stripes", "source": "evolver",
+                                         "d_parallel_codes_apart": 1e-8, "d_perpendicular_codes_apart": 3e-8}}
+    write_report(tmp_path, res)
+    text = (tmp_path / "headline.json").read_text()
+    assert "NaN" not in text
+    st = json.loads(text)["mesh_vs_evolver_striped"]
+    assert [r["ratio_mixwet_over_evolver"] for r in st["ratios"]] == [2.0, None]
+    assert st["codes_apart"] == 3e-8 and st["reference"] == "evolver"
+    line = next(ln for ln in _readme_section().render(json.loads(text)).splitlines() if "Striped" in ln)
+    assert "test stripes" in line and "1e-03 2.00" in line and "1e-05 not reached by mixwet" in line
+    # a headline from before the striped scene (the committed report) renders without it
+    old = json.loads(text)
+    del old["mesh_vs_evolver_striped"]
+    assert "Striped" not in _readme_section().render(old)
