@@ -310,6 +310,12 @@ def bench_striped(repeat: int, have_se: bool):
         r["error_parallel"] = abs(r["d_parallel"] / ref["d_parallel"] - 1)
         r["error_perpendicular"] = abs(r["d_perpendicular"] / ref["d_perpendicular"] - 1)
         r["error"] = max(r["error_parallel"], r["error_perpendicular"])
+    ref["best"] = {}
+    for code in ("mixwet", "evolver"):
+        c = [r for r in rows if r["code"] == code and not r["reference_only"]]
+        if c:
+            b = min(c, key=lambda r: r["error"])
+            ref["best"][code] = {"mode": b["mode"], "error": b["error"], "seconds": b["seconds"]}
     return rows, ref
 
 
@@ -359,13 +365,10 @@ def striped_summary(st, ref, rat):
           "only serves the reference (marked 'ref') is no candidate", "",
           "| level | mixwet run | mixwet s | Evolver run | Evolver s | ratio |", "|---|---|---|---|---|---|"]
     for r in rat:
-        for code in ("mixwet", "evolver"):
+        for code, b in ref["best"].items():
             if r[f"{code}_mode"] == "not reached":
-                c = [x for x in st if x["code"] == code and not x["reference_only"]]
-                if c:
-                    b = min(c, key=lambda x: x["error"])
-                    r = dict(r, **{f"{code}_mode": f"not reached (best: {b['mode']}, {b['error']:.1e} in "
-                                                   f"{b['seconds']:.3g} s)"})
+                r = dict(r, **{f"{code}_mode": f"not reached (best: {b['mode']}, {b['error']:.1e} in "
+                                               f"{b['seconds']:.3g} s)"})
         L.append(f"| {r['level']:.0e} | {r['mixwet_mode']} | {_g(r['mixwet_s'], '{:.3g}')} | {r['evolver_mode']} | "
                  f"{_g(r['evolver_s'], '{:.3g}')} | {_g(r['ratio'], '{:.2f}')} |")
     L += ["", "| code | run | vertices | D parallel | D perpendicular | err par | err perp | energy | s | "

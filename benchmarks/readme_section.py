@@ -75,7 +75,10 @@ def render(h: dict) -> str:
                 if r["ratio_mixwet_over_evolver"] is not None:
                     return f"{r['level']:.0e} {r['ratio_mixwet_over_evolver']:.2f}"
                 who = [c for c in ("mixwet", "evolver") if r[c] == "not reached"]
-                return f"{r['level']:.0e} not reached by {' or '.join(who) or 'either'}"
+                best = "; ".join(f"{c}'s best run, {b['mode']}: {b['error']:.1e} in {b['seconds']:.2g} s"
+                                 for c, b in st.get("best", {}).items() if c in who)
+                return (f"{r['level']:.0e} not reached by {' or '.join(who) or 'either'}"
+                        + (f" ({best})" if best else ""))
             apart = (f"; the two codes' own limits are {st['codes_apart']:.0e} apart"
                      if st["codes_apart"] is not None else "")
             L.append(f"* Striped scene exported to Evolver ({st['scene']}): mesh tier time over Evolver's best "

@@ -91,6 +91,7 @@ def _h_striped(m):
     apart = [ref[k] for k in ("d_parallel_codes_apart", "d_perpendicular_codes_apart") if k in ref]
     return {"mesh_vs_evolver_striped": {
         "scene": ref["scene"], "reference": ref["source"], "codes_apart": max(apart) if apart else None,
+        "best": ref.get("best", {}),
         "ratios": [{"level": r["level"], "mixwet": r["mixwet_mode"], "evolver": r["evolver_mode"],
                     "ratio_mixwet_over_evolver": _num(r["ratio"])} for r in m["striped_ratios"]]}}
 

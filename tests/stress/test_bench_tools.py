@@ -108,7 +108,9 @@ def test_striped_ratios_reach_the_headline_and_the_readme(tmp_path):
                                        "evolver_mode": "quadratic r3 (from 2 rings)", "evolver_s": 1.0,
                                        "ratio": nan}],
                    "striped_reference": {"scene": "test stripes", "source": "evolver",
-                                         "d_parallel_codes_apart": 1e-8, "d_perpendicular_codes_apart": 3e-8}}
+                                         "d_parallel_codes_apart": 1e-8, "d_perpendicular_codes_apart": 3e-8,
+                                         "best": {"mixwet": {"mode": "extrapolated n=64", "error": 2e-5,
+                                                             "seconds": 3.0}}}}
     write_report(tmp_path, res)
     text = (tmp_path / "headline.json").read_text()
     assert "NaN" not in text
@@ -117,6 +119,7 @@ def test_striped_ratios_reach_the_headline_and_the_readme(tmp_path):
     assert st["codes_apart"] == 3e-8 and st["reference"] == "evolver"
     line = next(ln for ln in _readme_section().render(json.loads(text)).splitlines() if "Striped" in ln)
     assert "test stripes" in line and "1e-03 2.00" in line and "1e-05 not reached by mixwet" in line
+    assert "mixwet's best run, extrapolated n=64: 2.0e-05 in 3 s" in line
     # a headline from before the striped scene (the committed report) renders without it
     old = json.loads(text)
     del old["mesh_vs_evolver_striped"]
