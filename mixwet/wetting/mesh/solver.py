@@ -209,9 +209,21 @@ def _sanity(keys, best, raw, err, levels, scene):
                                 "raw": {k: raw[:, j].tolist() for j, k in enumerate(keys)}})
 
 
-def _extrapolate(sols, levels, extrapolate):
+def _extrapolate(sols, levels, extrapolate, log_keys=()):
     """Richardson over the levels: h^2 for lengths, areas, energy and pressure (linear
-    elements); (h, h^2) for the contact angles, whose raw error is O(h)."""
+    elements); (h, h^2) for the contact angles, whose raw error is O(h); (h^2, h^2 ln h)
+    for the outputs in ``log_keys``.
+
+    ``log_keys``: the base diameter measured along a spoke of the hexagonal ring mesh (the
+    x axis, where every ring starts). The rings are hexagons mapped onto circles, a map
+    with a kink at the hexagon corners, and along those spokes the raw error goes as
+    h^2 ln h instead of h^2 (measured on the striped benchmark scene: n^2 x error drifts
+    by -0.1 per doubling at 0 deg, settles at 90 deg). There the three levels are fitted
+    to (1, h^2, h^2 ln h) exactly, and the error estimate is the size of that correction
+    over the h^2 value, |fit - h^2 extrapolation|, which bounded the true error by 4-40x
+    at n = 6..32 (benchmarks/bench_mesh.py, striped scene, against Evolver's limit).
+    Diameters from the Fourier fit over all angles (flat substrates) average the spokes
+    out and keep the h^2 law."""
     keys = list(sols[0]["vals"])
     raw = np.array([[sol["vals"][k] for k in keys] for sol in sols])   # (levels, keys)
     h = 1.0 / np.array(levels, float)
@@ -236,6 +248,13 @@ def _extrapolate(sols, levels, extrapolate):
         err_vec = _GCI_FS * np.abs(best - rich(0, 1)) / (2.0 ** p - 1.0)
         A = np.stack([np.ones(3), h, h * h], 1)
         ang = np.linalg.solve(A, raw)[0]
+        if log_keys:
+            Al = np.stack([np.ones(3), h * h, h * h * np.log(h)], 1)
+            fit = np.linalg.solve(Al, raw)[0]
+            for i, k in enumerate(keys):
+                if k in log_keys:
+                    err_vec[i] = abs(fit[i] - best[i])
+                    best[i] = fit[i]
     else:
         best = raw[-1].copy()
         # raw fine level, h^2 law: two-grid GCI with Fs = 3 (p = 2)
@@ -387,7 +406,10 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
                 # than the cap itself (measured: Newton needs more steps from them)
                 prev = [(sols[k]["s"], sols[k]["uv"]) for k in levels[max(0, i - 2):i] if k >= 6]
                 sols[n] = _level(scene_d, n, theta0, prev)
-        keys, best, err_vec, raw = _extrapolate([sols[n] for n in levels], levels, extrapolate)
+        lv = [sols[n] for n in levels]
+        spoke = () if scene_d["isotropic"] or not all(s.get("hex", False) for s in lv) else (
+            "base_diameter_parallel",)
+        keys, best, err_vec, raw = _extrapolate(lv, levels, extrapolate, spoke)
         err = _estimate(keys, best, err_vec)
         if err <= tol or rings is not None:
             break
