@@ -506,7 +506,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
             for shift in (0.0, 1e-6, 1e-3, 1e-1):
                 try:
                     nfact += 1
-                    lu, n = _kkt_solve(H, gV, shift * np.abs(H.diagonal()).max())
+                    lu, n = _kkt_solve(H, gV, shift * np.abs(H.diagonal()).max() if shift else 0.0)
                 except RuntimeError:  # singular factor
                     continue
                 sol = lu.solve(rhs)
