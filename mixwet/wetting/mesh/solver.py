@@ -21,6 +21,7 @@ from ..substrate import Flat, Grooved, Striped
 from .build import build_from_profile, cap_profile, profile_table
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
+from .remesh import maintain_quality
 from .wall import striped_wall, uniform_wall
 
 __all__ = ["solve_mesh", "rings_for_tol"]
@@ -98,7 +99,7 @@ def _start_profile(theta0, bond, kind):
     return prof[:, 0], prof[:, 1]
 
 
-def _level(scene_d, n, theta0, seeds=()):
+def _level(scene_d, n, theta0, seeds=(), force=False):
     """Solve one resolution; returns a dict of raw measurements and the mesh.
 
     ``seeds`` are up to two coarser solutions (s, uv), coarsest first. One seed starts
@@ -124,6 +125,13 @@ def _level(scene_d, n, theta0, seeds=()):
     state = {"rings": n, "vertices": len(m.X), **scene_d["state"]}
     s, p, info = minimise(prob, s0, gtol=scene_d["gtol"], maxiter=scene_d["maxiter"],
                           state=state)
+    seed = s      # finer levels are seeded from the level as built (its uv, its s)
+    prob, m, s, p, info, maint = maintain_quality(
+        prob, m, s, p, info,
+        lambda X0, D, T: DropProblem(X0, D, T, m.line, scene_d["bond"], scene_d["wall"], 1.0,
+                                     groove=scene_d.get("groove")),
+        lambda pr, s_: minimise(pr, s_, gtol=scene_d["gtol"], maxiter=scene_d["maxiter"],
+                                state=state), force=force)
     X = prob.positions(s)
     q = mesh_quality(X, m.T, m.D)
     if q["inverted"] or q["min_quality"] < 1e-3:
@@ -137,9 +145,10 @@ def _level(scene_d, n, theta0, seeds=()):
             "contact_angle_parallel": apar, "contact_angle_perpendicular": aper,
             "height": float(X[:, 2].max()), "lv_area": parts["A"], "contact_area": parts["Asl"],
             "energy": parts["E"], "pressure": p, "volume": parts["V"]}
-    hexa = bool(np.all(np.diff(m.ring_start)[1:] == 6 * np.arange(1, n + 1)))
-    return dict(vals=vals, X=X, T=m.T, s=s, uv=m.uv, line=m.line, info=info, quality=q,
-                ring=ring, hex=hexa)
+    hexa = bool(np.all(np.diff(m.ring_start)[1:] == 6 * np.arange(1, n + 1))) \
+        and not maint["rebuilt"]
+    return dict(vals=vals, X=X, T=m.T, s=seed, uv=m.uv, line=m.line, info=info, quality=q,
+                ring=ring, hex=hexa, maintenance=maint)
 
 
 def _interp_rings(uv_c, s_c, uv_f):
@@ -395,6 +404,18 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
                 raise
 
 
+def _one_family(sols, levels, scene_d, theta0):
+    """If the quality maintenance rebuilt one level's mesh, rebuild the others' as well:
+    Richardson extrapolation needs one mesh family (the h^2 coefficient of a rebuilt mesh
+    is not that of the ring mesh it came from)."""
+    if not any(sols[n]["maintenance"]["rebuilt"] for n in levels):
+        return
+    for i, n in enumerate(levels):
+        if not sols[n]["maintenance"]["rebuilt"]:
+            prev = [(sols[k]["s"], sols[k]["uv"]) for k in levels[max(0, i - 2):i] if k >= 6]
+            sols[n] = _level(scene_d, n, theta0, prev, force=True)
+
+
 def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma, wextra, t0):
     max_rings = 256
     sols = {}
@@ -406,6 +427,7 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
                 # than the cap itself (measured: Newton needs more steps from them)
                 prev = [(sols[k]["s"], sols[k]["uv"]) for k in levels[max(0, i - 2):i] if k >= 6]
                 sols[n] = _level(scene_d, n, theta0, prev)
+        _one_family(sols, levels, scene_d, theta0)
         lv = [sols[n] for n in levels]
         spoke = () if scene_d["isotropic"] or not all(s.get("hex", False) for s in lv) else (
             "base_diameter_parallel",)
@@ -439,6 +461,7 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         "factorisations": [s["info"].get("factorisations", 0) for s in sols],
         "residual_history": [s["info"]["history"] for s in sols],
         "quality": fin["quality"],
+        "mesh_maintenance": [s["maintenance"] for s in sols],
         "contact_line": fin["X"][fin["line"]] * L,
         "volume_error": float(abs(raw[-1][keys.index("volume")] - 1.0)),
         "extrapolated": bool(extrapolate),
