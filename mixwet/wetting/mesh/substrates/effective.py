@@ -310,9 +310,15 @@ def solve_grooved_effective(scene, tol, solve, **options):
             try:
                 f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
             except ConvergenceError:
-                # a probe the coarse mesh cannot solve: bisect the bracket instead, once
+                # a probe the coarse mesh cannot solve: bisect the bracket instead, once; if
+                # that fails too, its midpoint is the start of the edge search (which does
+                # not depend on the start being accurate)
                 b_new = 0.5 * (lo + hi)
-                f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
+                try:
+                    f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
+                except ConvergenceError:
+                    b_star = b_new
+                    break
             if abs(f_new) < 0.05 or abs(hi - lo) < 1e-6 * hi:
                 b_star = b_new
                 break
@@ -322,52 +328,29 @@ def solve_grooved_effective(scene, tol, solve, **options):
             else:
                 hi, f_hi = b_new, f_new
                 f_lo *= 0.5
-        if b_star is None:
-            raise ConvergenceError("pinning-width search did not converge", it + 1, f_new,
-                                   {"scene": scene, "bracket": (lo, hi)})
-    # refine at the requested resolution (the angle at a pinned line converges slowly on
-    # coarse meshes): secant on theta_perp(b) = limit from the coarse root, its steps held
-    # within +-15 % of the coarse root (the angle at a pinned line is a noisy function of b
-    # on coarse meshes: an unclamped secant step was seen to jump to bands the mesh cannot
-    # solve); a refinement solve that fails stops the refinement at the last solved band
-    # (``extra["band_refinement"]`` says so)
-    refinement = "converged" if not deposited else "none (as deposited)"
+        if b_star is None:    # the coarse root is only a start: the bracket's secant point
+            b_star = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+    # the answer at the requested resolution: the smallest groove edge at which the angle
+    # across is at most the limit, found by a search over the edge index (see _edge_search):
+    # the coarse root only says where to start, so which coarse probes converged does not
+    # change the answer, and the returned band is checked against the pinning condition
+    off = sub.pitch / 4 if sub.profile == "sinusoidal" else sub.ridge_width / 2
+
+    def at_edge(j):
+        return theta_perp(j * sub.pitch + off, tol)
+
     if f_hi <= 0 and not deposited:
-        lo_b, hi_b = max(0.2 * a_w, 0.85 * b_star), min(1.05 * a_w, 1.15 * b_star)
-        b0, b1, f0, f1 = b_star, None, None, None
-        try:
-            f0 = theta_perp(b0, tol)[0] - lim
-        except ConvergenceError:
-            pass
-        for step in ((1.01, 0.99, 1.02) if f0 is not None else ()):
-            # the second secant point: on either side of the coarse root, the first the
-            # mesh solves (a band 1 % wider was seen to fail where 1 % narrower solves)
-            try:
-                f1 = theta_perp(b_star * step, tol)[0] - lim
-                b1 = b_star * step
-                break
-            except ConvergenceError:
-                continue
-        if b1 is None:
-            b1, refinement = b_star, "coarse root (refinement solve failed)"
-        else:
-            for _ in range(6):
-                if abs(f1) < 0.01 or f1 == f0:
-                    break
-                b_try = min(max(b1 - f1 * (b1 - b0) / (f1 - f0), lo_b), hi_b)
-                try:
-                    f_try = theta_perp(b_try, tol)[0] - lim
-                except ConvergenceError:
-                    refinement = "stopped at the last solved band (refinement solve failed)"
-                    break
-                b0, f0, b1, f1 = b1, f1, b_try, f_try
-            else:
-                refinement = "secant steps exhausted"
-        b_star = b1
-    b = edge_positions(sub, b_star)
+        j0 = round((edge_positions(sub, b_star) - off) / sub.pitch)
+        j_max = math.floor((1.05 * a_w - off) / sub.pitch)
+        j_min = math.ceil((0.1 * a_w - off) / sub.pitch)
+        j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene)
+        refinement = "edge search: " + search
+        b = j * sub.pitch + off
+    else:
+        refinement = "none (as deposited)" if deposited else "none (band does not bind)"
+        b = edge_positions(sub, b_star)
+        r = _solve_band(solve, scene, tol, band_wall(scene, b, L), th_w, b, a_w, **options)
     quantum = 0.5 * sub.pitch / (2 * b)
-    wall = band_wall(scene, b, L)
-    r = _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options)
     extra = dict(r.extra, grooves="effective", band_half_width_m=b, wenzel_angle_deg=th_w,
                  groove_slope_deg=groove_slope_deg(sub), pinning_limit_deg=lim,
                  roughness=sub.roughness, band_unconstrained=bool(f_hi > 0),
@@ -377,3 +360,106 @@ def solve_grooved_effective(scene, tol, solve, **options):
     return r.replace(extra=extra)
 
 
+
+
+# largest step [deg] of the angle across between neighbouring groove edges that still counts
+# as a smooth crossing of the limit: the step is |d theta / d b| * pitch (measured 0.25 deg
+# on the catalogue CD-R drop, slope 370 deg per a_W, pitch 6.7e-4 a_W); a larger step means
+# the solves on either side are not two points of one smooth branch
+_MAX_EDGE_STEP = 2.0
+
+
+def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
+    """Smallest groove-edge index j with theta_perp(edge j) <= lim, by bracketing and
+    integer regula falsi on solves at the requested resolution.
+
+    ``at_edge(j)`` -> (theta_perp [deg], DropResult). theta_perp falls as the band widens, so
+    the answer is the j with f(j) = theta_perp - lim <= 0 < f(j - 1). The bracket is found by
+    steps of 1, 2, 4, ... edges from j0, the root by regula falsi on the index (safeguarded by
+    bisection), so the probes depend on the signs and sizes of f only, never on which probe
+    of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
+    (j + 1, then j - 1); the returned band is checked: f(j) <= 0 < f(j - 1), both solved, and
+    a step between them below _MAX_EDGE_STEP. ConvergenceError otherwise (with the solved
+    edges in its state). Returns (j, result at j, a one-line account).
+    """
+    vals = {}
+
+    def f(j):
+        if j not in vals:
+            th, r = at_edge(j)
+            vals[j] = (th - lim, r)
+        return vals[j][0]
+
+    def f_safe(j, lo, hi):
+        # j strictly inside (lo, hi): if its solve fails, a neighbour inside the bracket
+        for k in (j, j + 1, j - 1):
+            if lo < k < hi:
+                try:
+                    return k, f(k)
+                except ConvergenceError:
+                    continue
+        return None, None
+
+    def fail(msg):
+        raise ConvergenceError("pinning-width search: " + msg, len(vals),
+                               min((abs(v[0]) for v in vals.values()), default=float("inf")),
+                               {"scene": scene, "limit_deg": lim,
+                                "edges": {k: v[0] + lim for k, v in sorted(vals.items())}})
+
+    try:
+        f0 = f(j0)
+    except ConvergenceError:
+        k, f0 = f_safe(j0, j0 - 2, j0 + 2)
+        if k is None:
+            fail(f"no solve at the coarse root's edge {j0} or its neighbours")
+        j0 = k
+    # bracket: lo with f > 0, hi with f <= 0
+    step = 1
+    if f0 <= 0:
+        hi, lo = j0, None
+        while lo is None:
+            k = max(j_min, hi - step)
+            if k >= hi:
+                fail("angle across below the limit down to the narrowest band searched")
+            k, fk = f_safe(k, k - 2, hi)
+            if k is None:
+                fail(f"no solve near edge {hi - step}")
+            if fk > 0:
+                lo = k
+            else:
+                hi = k
+            step *= 2
+    else:
+        lo, hi = j0, None
+        while hi is None:
+            k = min(j_max, lo + step)
+            if k <= lo:
+                fail("angle across above the limit up to the widest band searched")
+            k, fk = f_safe(k, lo, k + 2)
+            if k is None:
+                fail(f"no solve near edge {lo + step}")
+            if fk <= 0:
+                hi = k
+            else:
+                lo = k
+            step *= 2
+    # regula falsi on the index, bisection when it stalls
+    while hi - lo > 1:
+        flo, fhi = f(lo), f(hi)
+        k = lo + round(flo / (flo - fhi) * (hi - lo))
+        k = min(max(k, lo + 1), hi - 1)
+        if k in vals:
+            k = (lo + hi) // 2
+        k, fk = f_safe(k, lo, hi)
+        if k is None:
+            fail(f"no solve between edges {lo} and {hi}")
+        if fk > 0:
+            lo = k
+        else:
+            hi = k
+    flo, fhi = f(lo), f(hi)
+    if not (fhi <= 0 < flo) or flo - fhi > _MAX_EDGE_STEP:
+        fail(f"edges {lo}, {hi} do not bracket the limit smoothly (angles {flo + lim:.4g}, "
+             f"{fhi + lim:.4g} deg)")
+    return hi, vals[hi][1], (f"edge {hi}: {fhi + lim:.5g} deg <= limit {lim:.5g} < "
+                             f"{flo + lim:.5g} deg at edge {lo} ({len(vals)} solves)")
