@@ -1,0 +1,186 @@
+"""Mesh-quality maintenance of converged levels (remesh.py) and the robust band search of the
+effective groove model (effective._edge_search).
+
+Scenes: a drop (theta_Y 70 deg) centred on a non-wetting stripe (170 deg, width 1, period 2)
+and a heavy drop (Bo 5) on a wetting stripe (30 deg on 60 deg): both deform the ring mesh far
+from the start cap. Measured without maintenance (this branch's parent): min quality 0.063
+(rings 10) and 0.10 (rings 20) on the finest level, against 0.46 on round flat meshes.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from mixwet.errors import ConvergenceError
+from mixwet.wetting.mesh import remesh, solver
+from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stitch
+from mixwet.wetting.mesh.quality import quality_report
+from mixwet.wetting.mesh.solver import solve_mesh
+from mixwet.wetting.scene import Scene
+from mixwet.wetting.substrate import Flat, Striped
+
+
+def _unit(theta, sub, bo=0.0):
+    return Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=bo, gravity=1.0,
+                 substrate=sub)
+
+
+NONWET = _unit(70.0, Striped(period=2.0, width=1.0, contact_angle=170.0))
+HEAVY = _unit(60.0, Striped(period=2.0, width=1.0, contact_angle=30.0), bo=5.0)
+
+
+def _without_maintenance(monkeypatch):
+    """The solver as before maintenance existed: every level returned as converged."""
+    def identity(prob, mesh, s, p, info, *a, **k):
+        return prob, mesh, s, p, info, {"rebuilt": False}
+    monkeypatch.setattr(solver, "maintain_quality", identity)
+
+
+@pytest.mark.parametrize("sc, kw", [(_unit(60.0, Flat()), dict(tol=1e-3)),
+                                    (_unit(90.0, Flat(), bo=1.0), dict(rings=8)),
+                                    (_unit(60.0, Striped(period=0.3, width=0.15,
+                                                         contact_angle=10.0)), dict(rings=6))])
+def test_meshes_that_need_nothing_are_bit_identical(sc, kw, monkeypatch):
+    # round flat meshes (min quality 0.46) and a mild stripe (0.47) are above Q_MIN = 0.25:
+    # the result is the one of the solver without maintenance, bit for bit
+    r = solve_mesh(sc, **kw)
+    assert not any(m["rebuilt"] for m in r.extra["mesh_maintenance"])
+    _without_maintenance(monkeypatch)
+    o = solve_mesh(sc, **kw)
+    for k in ("energy", "base_diameter_parallel", "base_diameter_perpendicular", "height",
+              "pressure", "contact_angle", "error_estimate"):
+        assert getattr(r, k) == getattr(o, k), k
+    assert np.array_equal(r.mesh[0], o.mesh[0]) and np.array_equal(r.mesh[1], o.mesh[1])
+
+
+@pytest.mark.parametrize("sc, rings", [(NONWET, 10), (HEAVY, 20)])
+def test_deformed_levels_are_maintained(sc, rings, monkeypatch):
+    r = solve_mesh(sc, rings=rings)
+    reps = r.extra["mesh_maintenance"]
+    assert all(m["rebuilt"] for m in reps)           # one family for the extrapolation
+    for m in reps:
+        assert m["min_quality_after"] >= remesh.Q_MIN
+        assert m["newton_iterations"] > 0 and m["flips"] > 0
+    X, T = r.mesh
+    rep = quality_report(X, T)
+    assert rep["min_quality"] >= remesh.Q_MIN and rep["degenerate"] == 0
+    assert r.extra["quality"]["inverted"] == 0 and abs(r.volume - 1.0) < 1e-10
+    # without maintenance the same scene ends well below the threshold (measured 0.063, 0.10)
+    _without_maintenance(monkeypatch)
+    o = solve_mesh(sc, rings=rings)
+    assert o.extra["quality"]["min_quality"] < 0.5 * remesh.Q_MIN
+    # the answer moves by less than the two error estimates together (both estimate the
+    # distance to the same continuum solution; measured: energy 0.55 % and 0.12 %)
+    tol = r.error_estimate + o.error_estimate
+    assert r.energy == pytest.approx(o.energy, rel=tol)
+    assert r.base_diameter_perpendicular == pytest.approx(o.base_diameter_perpendicular, rel=tol)
+
+
+def test_maintained_solution_converges_under_refinement():
+    # the drop on the non-wetting stripe has a waist through the centre (the stripe pushes
+    # the line in): the parallel extent there is the delicate output. Maintained at 10 and
+    # 20 rings it agrees within the error estimates (measured 0.3249 and 0.3180; without
+    # maintenance 0.507 and 0.465, outside their own 9.8 % estimate)
+    a = solve_mesh(NONWET, rings=10)
+    b = solve_mesh(NONWET, rings=20)
+    tol = a.error_estimate + b.error_estimate
+    for k in ("base_diameter_parallel", "base_diameter_perpendicular", "energy"):
+        assert getattr(a, k) == pytest.approx(getattr(b, k), rel=tol), k
+
+
+@pytest.mark.parametrize("sc, rings", [(NONWET, 10), (HEAVY, 20)])
+def test_contact_line_is_redistributed(sc, rings):
+    # the rebuilt contact line is divided at equal arcs of its own polygon; re-minimising
+    # moves its vertices along the line normals only, so the arcs stay comparable. Measured
+    # arc ratio max/min on the finest level: 1.9 and 1.19 (without maintenance the round
+    # start's radial moves bunch them: 62.8 and 33.0). Bound 3: well below the unmaintained.
+    r = solve_mesh(sc, rings=rings)
+    P = r.extra["contact_line"][:, :2]
+    arcs = np.linalg.norm(np.roll(P, -1, 0) - P, axis=1)
+    assert arcs.max() / arcs.min() < 3.0
+
+
+def test_stitch_angles_matches_ring_stitch():
+    for m0, m1 in [(1, 6), (6, 12), (12, 18), (7, 9)]:
+        a0 = 2 * np.pi * np.arange(m0) / m0
+        a1 = 2 * np.pi * np.arange(m1) / m1
+        assert np.array_equal(remesh.stitch_angles(3, a0, 3 + m0, a1), stitch(3, m0, 3 + m0, m1))
+
+
+def test_redistribute_keeps_the_contact_line_on_the_substrate():
+    r, z, _ = cap_profile(120.0)
+    m = build_from_profile(r, z, 8)
+    X = m.X.copy()
+    X[m.line, 0] *= 1.5           # an elongated line, as a wetting stripe leaves it
+    ph = np.arctan2(m.uv[:, 1], m.uv[:, 0]) % (2 * np.pi)
+    Xn, Dn, phn = remesh.redistribute(X, m.D, m.ring_start, ph)
+    assert np.all(Xn[m.line, 2] == 0.0) and np.all(Dn[m.line, 2] == 0.0)
+    assert np.allclose(np.linalg.norm(Dn, axis=1), 1.0, atol=1e-12)
+    for k in range(1, len(m.ring_start) - 1):      # angles increase along every ring
+        assert np.all(np.diff(phn[m.ring_start[k]:m.ring_start[k + 1]]) > 0)
+
+
+# --- robust band search -----------------------------------------------------------------
+
+def _search(theta_of_j, j0, fails=()):
+    from mixwet.wetting.mesh.substrates.effective import _edge_search
+
+    def at_edge(j):
+        if j in fails:
+            raise ConvergenceError("probe failed", 1, 1.0, {})
+        return theta_of_j(j), j
+    return _edge_search(at_edge, 100.0, j0, 10, 2000, scene=None)
+
+
+def smooth(j):
+    return 100.0 - 0.25 * (j - 500.3)     # the limit 100 deg is crossed between 500 and 501
+
+
+@pytest.mark.parametrize("j0", [420, 499, 500, 501, 502, 640])
+@pytest.mark.parametrize("fails", [(), (499, 502), (500,), (501, 480, 560)])
+def test_edge_search_answer_does_not_depend_on_start_or_failed_probes(j0, fails):
+    # the smallest edge with theta <= limit is 501, whatever the start (the coarse root) and
+    # whichever probes fail, as long as the two edges that decide it solve
+    if 500 in fails or 501 in fails:
+        with pytest.raises(ConvergenceError) as e:
+            _search(smooth, j0, fails)
+        assert "edges" in e.value.state
+        return
+    j, r, _ = _search(smooth, j0, fails)
+    assert j == 501 and r == 501
+
+
+def test_edge_search_refuses_a_jump():
+    # two neighbouring edges 5 deg apart are not a smooth crossing: no answer
+    with pytest.raises(ConvergenceError, match="smoothly"):
+        _search(lambda j: 103.0 if j <= 500 else 98.0, 480)
+
+
+@pytest.mark.slow
+def test_effective_band_is_stable_under_round_off(monkeypatch):
+    """The catalogue CD-R drop of the grooved main job (test_mesh_grooved_aspect.SCENE):
+    theta_Y * (1 + 1e-12) and a different sparse LU ordering (the change that once altered
+    which probes converged) give the same groove edge and the same angle across."""
+    from mixwet.wetting.mesh import newton
+    from mixwet.wetting.mesh.substrates.effective import solve_grooved_effective
+    from tests.mesh.test_mesh_grooved_aspect import SCENE
+
+    def run(sc):
+        return solve_grooved_effective(sc, 1e-2, lambda s, t, w, **kw: solve_mesh(s, t, _wall=w,
+                                                                                  **kw))
+    a = run(SCENE)
+    b = run(SCENE.replace(contact_angle=SCENE.contact_angle * (1 + 1e-12)))
+    monkeypatch.setattr(newton, "_SPLU_OPTS", dict(permc_spec="MMD_AT_PLUS_A"))
+    c = run(SCENE)
+    for o in (b, c):
+        assert o.extra["band_half_width_m"] == a.extra["band_half_width_m"]
+        # same band, same mesh problem: differences are Newton round-off (gtol 1e-10)
+        assert o.contact_angle_perpendicular == pytest.approx(a.contact_angle_perpendicular,
+                                                              abs=1e-6)
+        assert abs(o.energy / a.energy - 1) < a.error_estimate
+    # the returned band solves the pinning condition: the angle across at most the limit,
+    # and above it one edge narrower (the search's account says so)
+    assert a.contact_angle_perpendicular <= a.extra["pinning_limit_deg"]
+    assert a.extra["band_refinement"].startswith("edge search")
+    assert math.isfinite(a.error_estimate)
