@@ -151,10 +151,20 @@ def test_edge_search_answer_does_not_depend_on_start_or_failed_probes(j0, fails)
     assert j == 501 and r == 501
 
 
-def test_edge_search_refuses_a_jump():
-    # two neighbouring edges 5 deg apart are not a smooth crossing: no answer
-    with pytest.raises(ConvergenceError, match="smoothly"):
-        _search(lambda j: 103.0 if j <= 500 else 98.0, 480)
+def test_edge_search_allows_coarse_quanta():
+    # a drop ~10 pitches wide: neighbouring edges differ by ~10 deg (a coarse quantum, not an
+    # error): the smallest edge below the limit is still the answer
+    j, _, _ = _search(lambda j: 100.0 - 10.0 * (j - 7.5), 6)
+    assert j == 8
+
+
+def test_edge_search_refuses_a_non_monotone_angle():
+    # solves that rise with the band width (noise, or two branches) leave "the smallest edge
+    # below the limit" undefined: ConvergenceError with the solved edges, not an answer
+    noisy = lambda j: smooth(j) + (3.0 if j % 2 else -3.0)   # noqa: E731
+    with pytest.raises(ConvergenceError, match="monotonically") as e:
+        _search(noisy, 420)
+    assert len(e.value.state["edges"]) >= 3
 
 
 @pytest.mark.slow

@@ -51,6 +51,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ....errors import ConvergenceError, InputError
 from ..wall import striped_wall
 
@@ -362,11 +364,10 @@ def solve_grooved_effective(scene, tol, solve, **options):
 
 
 
-# largest step [deg] of the angle across between neighbouring groove edges that still counts
-# as a smooth crossing of the limit: the step is |d theta / d b| * pitch (measured 0.25 deg
-# on the catalogue CD-R drop, slope 370 deg per a_W, pitch 6.7e-4 a_W); a larger step means
-# the solves on either side are not two points of one smooth branch
-_MAX_EDGE_STEP = 2.0
+# the angle across must fall as the band widens; a rise between solved edges larger than
+# the angle's own measurement scatter (~0.1 deg at tol 1e-4, see the tests) means the solves
+# are not points of one branch, and "the smallest edge below the limit" is not defined
+_MONOTONE_TOL = 0.1
 
 
 def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
@@ -379,7 +380,7 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
     bisection), so the probes depend on the signs and sizes of f only, never on which probe
     of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
     (j + 1, then j - 1); the returned band is checked: f(j) <= 0 < f(j - 1), both solved, and
-    a step between them below _MAX_EDGE_STEP. ConvergenceError otherwise (with the solved
+    f non-increasing over all solved edges (to _MONOTONE_TOL). ConvergenceError otherwise (with the solved
     edges in its state). Returns (j, result at j, a one-line account).
     """
     vals = {}
@@ -458,8 +459,13 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
         else:
             hi = k
     flo, fhi = f(lo), f(hi)
-    if not (fhi <= 0 < flo) or flo - fhi > _MAX_EDGE_STEP:
-        fail(f"edges {lo}, {hi} do not bracket the limit smoothly (angles {flo + lim:.4g}, "
+    if not fhi <= 0 < flo:
+        fail(f"edges {lo}, {hi} do not bracket the limit (angles {flo + lim:.4g}, "
              f"{fhi + lim:.4g} deg)")
+    ks = sorted(vals)
+    fs = np.array([vals[k][0] for k in ks])
+    if np.any(np.diff(fs) > _MONOTONE_TOL):
+        fail("the angle across does not fall monotonically as the band widens (solved "
+             "edges " + ", ".join(f"{k}: {v + lim:.4g}" for k, v in zip(ks, fs)) + " deg)")
     return hi, vals[hi][1], (f"edge {hi}: {fhi + lim:.5g} deg <= limit {lim:.5g} < "
                              f"{flo + lim:.5g} deg at edge {lo} ({len(vals)} solves)")
