@@ -210,18 +210,38 @@ def test_explicit_rectangular_refused():
 
 
 def test_steep_ridges_keep_the_deposited_width():
-    # rectangular ridges (beta = 90 deg): theta_Y + beta = 172 deg is out of reach, so the
-    # width across stays the Young cap's (catalogue CD-R geometry, data/substrates.csv)
+    # rectangular ridges (beta = 90 deg) under theta_Y = 88 deg: the limit min(theta_Y + beta,
+    # 175 deg) = 175 deg is out of reach (measured on the band probes: 172.1 deg at a_W/4,
+    # 172.3 deg at 0.12 a_W), so the width across stays the Young cap's (catalogue CD-R
+    # geometry, data/substrates.csv). theta_Y = 82 deg (limit 172 deg) used to be this test:
+    # on quality-maintained meshes its probes reach 172 deg at b = 0.32 a_W (173.7 deg at
+    # 0.312 a_W, tol 1e-3), so it pins at the Gibbs limit instead (test below).
     from mixwet.errors import MixwetWarning
     from mixwet.wetting.mesh.build import cap_radius
 
     sub = Grooved(pitch=1.6e-6, depth=2e-7, profile="rectangular", ridge_width=1.15e-6)
     with pytest.warns(MixwetWarning, match="as-deposited"):
-        r = solve_mesh(_water(sub, theta=82.0), tol=1e-3)
-    a_y = cap_radius(9e-9, 82.0) * math.sin(math.radians(82.0))
+        r = solve_mesh(_water(sub, theta=88.0), tol=1e-3)
+    a_y = cap_radius(9e-9, 88.0) * math.sin(math.radians(88.0))
     assert r.extra["pinning"].startswith("as-deposited")
     assert r.base_diameter_perpendicular == pytest.approx(2 * a_y, rel=0.02)
     assert r.aspect_ratio > 1.0
+
+
+@pytest.mark.slow
+def test_steep_ridges_pin_at_the_gibbs_limit_when_reached():
+    # theta_Y = 82 deg on the same rectangular ridges: limit 172 deg, reached for a band of
+    # about 0.32 a_W (measured: 172.08 deg at the edge one pitch narrower, 171.85 deg at the
+    # returned edge, tol 1e-3). The returned edge solves the pinning condition: at most the
+    # limit there; the step between neighbouring edges (0.23 deg measured) bounds how far
+    # below. 0.5 deg covers that step and the angle measurement at tol 1e-3.
+    sub = Grooved(pitch=1.6e-6, depth=2e-7, profile="rectangular", ridge_width=1.15e-6)
+    r = solve_mesh(_water(sub, theta=82.0), tol=1e-3)
+    e = r.extra
+    assert e["pinning"] == "Gibbs limit" and e["band_refinement"].startswith("edge search")
+    assert 172.0 - 0.5 < r.contact_angle_perpendicular <= 172.0
+    assert r.aspect_ratio > 2.0 and abs(r.volume / 9e-9 - 1) < 1e-10
+    assert e["quality"]["inverted"] == 0 and e["quality"]["min_quality"] >= 0.25
 
 
 @pytest.mark.parametrize("theta", [30.0, 36.0])

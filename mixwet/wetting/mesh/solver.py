@@ -2,7 +2,8 @@
 
 Pipeline: scale the scene (length V^(1/3), tension gamma_lv) -> build ring meshes on the
 spherical cap at two or three resolutions n0 = n1/2, n1, n2 = 2 n1 -> Newton-KKT minimum
-at exact volume on each (the coarser solution seeds the finer) -> measure -> Richardson
+at exact volume on each (the coarser solution seeds the finer) -> quality maintenance of
+levels the solution has deformed (:mod:`.remesh`) -> measure -> Richardson
 extrapolation of every scalar output with the h^2 law of linear elements -> error
 estimate from the change of the extrapolated value between level pairs.
 """
@@ -326,7 +327,9 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         ``(vertices [m], triangles)`` of the finest mesh; ``profile`` (flat substrates)
         the ring-averaged (r, z) [m] from the contact line to the apex; ``extra`` holds
         the per-level values, the contact line ``contact_line`` (m, 3) [m], the mesh
-        quality and the Newton residual history.
+        quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
+        angle before / after, see :func:`.remesh.maintain_quality`) and the Newton residual
+        history.
 
     Raises
     ------

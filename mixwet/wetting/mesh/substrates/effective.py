@@ -262,6 +262,7 @@ def solve_grooved_effective(scene, tol, solve, **options):
             f"pitch ({sub.pitch:.3g} m); it needs a base radius >= 10 pitches (use "
             "grooves='explicit' for sinusoidal grooves)", 0, 0.25 * sub.pitch / a_w,
             {"scene": scene})
+    coarse = []     # (b, f) of the coarse regula falsi probes: a slope for the edge search
     # theta_perp falls as the band widens; at b = 1.05 a_W the band does not bind
     hi = 1.05 * a_w
     f_hi = theta_perp(hi, 1e-3, rings=16)[0] - lim
@@ -311,6 +312,7 @@ def solve_grooved_effective(scene, tol, solve, **options):
             b_new = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             try:
                 f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
+                coarse.append((b_new, f_new))
             except ConvergenceError:
                 # a probe the coarse mesh cannot solve: bisect the bracket instead, once; if
                 # that fails too, its midpoint is the start of the edge search (which does
@@ -318,6 +320,7 @@ def solve_grooved_effective(scene, tol, solve, **options):
                 b_new = 0.5 * (lo + hi)
                 try:
                     f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
+                    coarse.append((b_new, f_new))
                 except ConvergenceError:
                     b_star = b_new
                     break
@@ -345,7 +348,13 @@ def solve_grooved_effective(scene, tol, solve, **options):
         j0 = round((edge_positions(sub, b_star) - off) / sub.pitch)
         j_max = math.floor((1.05 * a_w - off) / sub.pitch)
         j_min = math.ceil((0.1 * a_w - off) / sub.pitch)
-        j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene)
+        # slope per edge of the two coarse probes nearest the coarse root (a first step)
+        near = sorted(coarse, key=lambda bf: abs(bf[0] - b_star))[:2]
+        slope = None
+        if len(near) == 2 and near[0][0] != near[1][0]:
+            slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
+        j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene,
+                                    slope if slope is not None and slope < 0 else None)
         refinement = "edge search: " + search
         b = j * sub.pitch + off
     else:
@@ -370,15 +379,16 @@ def solve_grooved_effective(scene, tol, solve, **options):
 _MONOTONE_TOL = 0.1
 
 
-def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
+def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None):
     """Smallest groove-edge index j with theta_perp(edge j) <= lim, by bracketing and
     integer regula falsi on solves at the requested resolution.
 
     ``at_edge(j)`` -> (theta_perp [deg], DropResult). theta_perp falls as the band widens, so
     the answer is the j with f(j) = theta_perp - lim <= 0 < f(j - 1). The bracket is found by
-    steps of 1, 2, 4, ... edges from j0, the root by regula falsi on the index (safeguarded by
-    bisection), so the probes depend on the signs and sizes of f only, never on which probe
-    of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
+    steps from j0 of 1.3 times the predicted distance to the root (``slope`` [deg per edge],
+    from the coarse probes, for the first step; then the slope of the last two solves), the
+    root by regula falsi on the index (safeguarded by bisection), so the probes depend on the
+    signs and sizes of f only, never on which probe of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
     (j + 1, then j - 1); the returned band is checked: f(j) <= 0 < f(j - 1), both solved, and
     f non-increasing over all solved edges (to _MONOTONE_TOL). ConvergenceError otherwise (with the solved
     edges in its state). Returns (j, result at j, a one-line account).
@@ -414,11 +424,21 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
         if k is None:
             fail(f"no solve at the coarse root's edge {j0} or its neighbours")
         j0 = k
-    # bracket: lo with f > 0, hi with f <= 0
-    step = 1
+    # bracket: lo with f > 0, hi with f <= 0. Steps from the last edge: 1.3 times the
+    # predicted distance to the root (from the slope of the last two solves on this side,
+    # or the coarse slope at first), at least 1 edge, at most 4 times the previous step
+    def step_from(j_last, f_last, prev_j, prev_f, prev_step):
+        sl = (f_last - prev_f) / (j_last - prev_j) if prev_j is not None else slope
+        if sl is None or not sl < 0:
+            return max(1, 2 * prev_step)
+        want = math.ceil(1.3 * abs(f_last / sl))
+        return int(min(max(1, want), max(4, 4 * prev_step)))
+
+    step, prev = 0, (None, None)
     if f0 <= 0:
         hi, lo = j0, None
         while lo is None:
+            step = step_from(hi, f(hi), *prev, step)
             k = max(j_min, hi - step)
             if k >= hi:
                 fail("angle across below the limit down to the narrowest band searched")
@@ -428,11 +448,11 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
             if fk > 0:
                 lo = k
             else:
-                hi = k
-            step *= 2
+                prev, hi = (hi, f(hi)), k
     else:
         lo, hi = j0, None
         while hi is None:
+            step = step_from(lo, f(lo), *prev, step)
             k = min(j_max, lo + step)
             if k <= lo:
                 fail("angle across above the limit up to the widest band searched")
@@ -442,8 +462,7 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
             if fk <= 0:
                 hi = k
             else:
-                lo = k
-            step *= 2
+                prev, lo = (lo, f(lo)), k
     # regula falsi on the index, bisection when it stalls
     while hi - lo > 1:
         flo, fhi = f(lo), f(hi)
@@ -466,6 +485,7 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene):
     fs = np.array([vals[k][0] for k in ks])
     if np.any(np.diff(fs) > _MONOTONE_TOL):
         fail("the angle across does not fall monotonically as the band widens (solved "
-             "edges " + ", ".join(f"{k}: {v + lim:.4g}" for k, v in zip(ks, fs)) + " deg)")
+             "edges " + ", ".join(f"{k}: {v + lim:.4g}" for k, v in zip(ks, fs, strict=True))
+             + " deg)")
     return hi, vals[hi][1], (f"edge {hi}: {fhi + lim:.5g} deg <= limit {lim:.5g} < "
                              f"{flo + lim:.5g} deg at edge {lo} ({len(vals)} solves)")
