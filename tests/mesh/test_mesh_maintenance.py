@@ -39,7 +39,7 @@ def _without_maintenance(monkeypatch):
 
 @pytest.mark.parametrize("sc, kw", [(_unit(60.0, Flat()), dict(tol=1e-3)),
                                     (_unit(90.0, Flat(), bo=1.0), dict(rings=8)),
-                                    (_unit(60.0, Striped(period=0.3, width=0.15,
+                                    (_unit(70.0, Striped(period=0.3, width=0.15,
                                                          contact_angle=10.0)), dict(rings=6))])
 def test_meshes_that_need_nothing_are_bit_identical(sc, kw, monkeypatch):
     # round flat meshes (min quality 0.46) and a mild stripe (0.47) are above Q_MIN = 0.25:
