@@ -152,7 +152,12 @@ def grid_cases(size: str = "small") -> list[Case]:
         sub = Striped(period=0.5 * L, width=frac * 0.5 * L, contact_angle=ang)
         cases.append(Case("mesh", 60.0, 1.0, 1e-9, f"striped(angle={ang:g}, width/period={frac:g})",
                           tol_mesh, _sub=sub))
-    grooves = [(0.05, "sinusoidal"), (0.2, "sinusoidal"), (0.1, "rectangular")] if full else [(0.05, "sinusoidal")]
+    # drops ~4 grooves wide: all solved by the explicit model (the deep sinusoid used to stall,
+    # the rectangular ridges had no model this narrow); depth/pitch 0.3 (full grid) is where
+    # liquid fingers along the valleys and the ring mesh gives up with a ConvergenceError
+    grooves = [(0.05, "sinusoidal"), (0.2, "sinusoidal"), (0.1, "rectangular")]
+    if full:
+        grooves.append((0.3, "sinusoidal"))
     for depth, prof in grooves:
         kw = {"ridge_width": 0.25 * L} if prof == "rectangular" else {}
         sub = Grooved(pitch=0.5 * L, depth=depth * 0.5 * L, profile=prof, **kw)

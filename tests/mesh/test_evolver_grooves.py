@@ -234,7 +234,7 @@ def test_evolver_reads_mixwets_functional(tmp_path, bond, units):
 @pytest.mark.evolver
 @needs_evolver
 @pytest.mark.parametrize("bond,depth,rings", [(0.0, 0.03, None), (1.0, 0.03, None),
-                                              (0.0, 0.05, 16)])
+                                              (0.0, 0.05, None)])
 def test_evolver_runs_grooved_export_to_mixwets_answer(tmp_path, bond, depth, rings):
     import mixwet
 
@@ -255,11 +255,12 @@ def test_evolver_runs_grooved_export_to_mixwets_answer(tmp_path, bond, depth, ri
     se = np.array([E_se, _extent(S, 0), _extent(S, 1)])
     res_se = np.abs(se / np.array([E1, _extent(S1, 0), _extent(S1, 1)]) - 1)
     # mixwet's answer is Richardson-extrapolated with its own error estimate (measured
-    # 2e-4 at tol 1e-3; 1e-3 with rings = 16 at depth 0.05, where the tol-chosen 40-ring
-    # level stalls in Newton: a mesh-tier finding, reported). The tolerance per quantity is
-    # that estimate plus twice Evolver's last change.
-    # Measured agreement: energy 1e-7 / 2e-6 / 6e-6; d_par 1.1e-4 / 1.5e-4 / 1.8e-4;
-    # d_perp 1e-6 / 2e-6 / 1e-6 (the three cases in order).
+    # 6.5e-4 / 8.1e-4 / 5.6e-4 at tol 1e-3; the depth-0.05 case used to stall in Newton on
+    # its tol-chosen 40-ring level and ran at rings = 16: the finer levels now start on the
+    # coarser solution, mesh.substrates.remesh). The tolerance per quantity is that
+    # estimate plus twice Evolver's last change.
+    # Measured agreement: energy 1.9e-6 / 3.0e-6 / 7.6e-7; d_par 6.9e-5 / 1.1e-4 / 3.5e-5;
+    # d_perp 3.7e-6 / 3.6e-6 / 6.5e-8 (the three cases in order).
     r = mixwet.solve(sc, method="mesh", grooves="explicit",
                      **({"tol": 1e-3} if rings is None else {"rings": rings}))
     assert r.error_estimate < 1.5e-3 and np.all(res_se < 5e-4)

@@ -181,12 +181,15 @@ def test_explicit_shallow_grooves_are_flat():
 def test_explicit_and_effective_agree_along_the_grooves():
     # Where both apply (base radius ~10 pitches: the explicit model's upper end, the effective
     # model's lower end): the ends of the footprint slide along the grooves, so both give
-    # the Wenzel angle there (68.9 deg). Measured: explicit 68.5, effective 68.3 deg.
+    # the Wenzel angle there (68.9 deg). Measured: explicit 68.5, effective 68.9 deg.
     # Tolerance 1.0 deg: the angle at tol 1e-3 is measured to ~0.7 deg (0.1 deg at 1e-4,
     # tested above). Across the grooves the two differ by design (the effective model is
     # the advancing state, the explicit one the local minimum next to the Wenzel cap).
+    # The explicit solve runs at tol 3e-3: its levels' pinned line positions make the raw
+    # values oscillate by ~2e-3 between resolutions, which the error estimate now counts
+    # (substrates.grooves.observed_order_error), so tol 1e-3 takes 220 rings (30 s).
     sub = Grooved(pitch=0.09, depth=0.0135)
-    ex = solve_mesh(_unit(70.0, sub), tol=1e-3, grooves="explicit")
+    ex = solve_mesh(_unit(70.0, sub), tol=3e-3, grooves="explicit")
     ef = solve_mesh(_unit(70.0, sub), tol=1e-3, grooves="effective")
     th_w = math.degrees(math.acos(sub.roughness * math.cos(math.radians(70.0))))
     assert ex.extra["grooves"] == "explicit" and ef.extra["grooves"] == "effective"
@@ -201,12 +204,6 @@ def test_effective_model_refuses_narrow_drops():
     with pytest.raises(ConvergenceError) as e:
         solve_mesh(_unit(70.0, Grooved(pitch=0.2, depth=0.03)), tol=1e-3, grooves="effective")
     assert "10 pitches" in str(e.value) and "scene" in e.value.state
-
-
-def test_explicit_rectangular_refused():
-    with pytest.raises(InputError):
-        solve_mesh(_unit(70.0, Grooved(pitch=0.2, depth=0.03, profile="rectangular")),
-                   grooves="explicit")
 
 
 def test_steep_ridges_keep_the_deposited_width():

@@ -35,6 +35,9 @@ def test_every_tier_covered_and_mostly_converged(grid):
     # the exact tiers must solve every flat scene of the grid (theta 0.5..179.5 deg, Bo 0..100)
     assert rows["axisym"]["converged"] == rows["axisym"]["cases"]
     assert rows["mesh"]["converged"] == rows["mesh"]["cases"]
+    # the explicit groove model solves the small grid's grooved scenes (sinusoids of
+    # depth/pitch 0.05 and 0.2, rectangular ridges 0.1, ~4 grooves wide)
+    assert rows["mesh (grooved)"]["converged"] == rows["mesh (grooved)"]["cases"] == 3
 
 
 def test_converged_flat_results_meet_their_tolerance(grid):
@@ -63,8 +66,9 @@ def test_converged_means_estimate_within_tol(grid):
 
 
 def test_rectangular_grooves_too_coarse_for_the_effective_model_is_not_converged():
-    # pitch 0.5 mm under a 1 uL drop: the effective model does not apply; the tier must say so
-    # (it used to return converged=True with error_estimate 0.2 at tol 1e-2)
+    # pitch 0.5 mm under a 1 uL drop: the effective model does not apply (it used to return
+    # converged=True with error_estimate 0.2 at tol 1e-2, then raised); auto now takes the
+    # explicit model, which must meet tol or say it did not
     from mixwet.bench.stability import Case, run_case
     from mixwet.wetting.substrate import Grooved
 

@@ -513,7 +513,12 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
                 ds, p_new = sol[:n], p - sol[n]
                 if not np.all(np.isfinite(sol)):
                     continue
-                if r @ ds < 0 or np.linalg.norm(ds) < 1e-14 * (1 + np.linalg.norm(s)):
+                # a slope at the energy's round-off counts as descent: next to a minimum
+                # with a near-null mode (a drop sliding along grooves) the Newton step is
+                # mostly along that mode and r @ ds has a random sign at ~1e-14 |E|
+                # (measured: rejecting it stalled Newton at residual 1e-9, taking it
+                # reached 6e-15 in two steps)
+                if r @ ds < 1e-13 * abs(E) or np.linalg.norm(ds) < 1e-14 * (1 + np.linalg.norm(s)):
                     step = (ds, p_new)
                     chord_ok = shift == 0.0
                     break

@@ -100,23 +100,37 @@ def _start_profile(theta0, bond, kind):
     return prof[:, 0], prof[:, 1]
 
 
-def _level(scene_d, n, theta0, seeds=(), force=False):
+def _level(scene_d, n, theta0, seeds=(), force=False, coarse=None):
     """Solve one resolution; returns a dict of raw measurements and the mesh.
 
     ``seeds`` are up to two coarser solutions (s, uv), coarsest first. One seed starts
     Newton from its interpolant; two give the h^2-law prediction (5 s1 - s0) / 4 of the
-    next level (s = s_inf + C h^2 with h halving each level).
+    next level (s = s_inf + C h^2 with h halving each level). On explicit grooves
+    ``coarse`` (the next coarser level's solution) replaces them: the mesh is laid on its
+    solved surface (:mod:`.substrates.remesh`).
     """
     r, z = scene_d["profile"]
-    m = build_from_profile(r, z, n, table=scene_d.get("table"))
+    if scene_d.get("line_factor", 1.0) > 1.0:   # explicit grooves on wide drops
+        from .substrates.graded import build_graded, grading_eps
+
+        m = build_graded(r, z, n, grading_eps(r, z, n, scene_d["line_factor"]))
+    else:
+        m = build_from_profile(r, z, n, table=scene_d.get("table"))
     if scene_d.get("y0"):   # centre the drop on a stripe: the symmetric position
         m.X[:, 1] += scene_d["y0"]
-    if scene_d.get("groove") is not None:
-        # lay the cap onto the grooves smoothly: the line on z = f(y), the apex unmoved
-        u2 = np.hypot(m.uv[:, 0], m.uv[:, 1]) ** 2
-        m.X[:, 2] += scene_d["groove"].f(m.X[:, 1]) * u2
-    prob = DropProblem(m.X, m.D, m.T, m.line, scene_d["bond"], scene_d["wall"], 1.0,
-                       groove=scene_d.get("groove"))
+    groove = scene_d.get("groove")
+    X0, D0 = m.X, m.D
+    if groove is not None and coarse is not None:
+        from .substrates.grooves import remeshed_start
+
+        X0, D0 = remeshed_start(m, coarse, groove, dict(scene_d["state"], rings=n))
+        seeds = ()
+    elif groove is not None:
+        from .substrates.grooves import laid_on
+
+        X0 = laid_on(m, groove)
+    prob = DropProblem(X0, D0, m.T, m.line, scene_d["bond"], scene_d["wall"], 1.0,
+                       groove=groove)
     s0 = None
     ss = [_interp_rings(uv, sv, m.uv) for sv, uv in seeds]
     if len(ss) == 1:
@@ -124,17 +138,36 @@ def _level(scene_d, n, theta0, seeds=(), force=False):
     elif len(ss) >= 2:
         s0 = (5 * ss[-1] - ss[-2]) / 4
     state = {"rings": n, "vertices": len(m.X), **scene_d["state"]}
-    s, p, info = minimise(prob, s0, gtol=scene_d["gtol"], maxiter=scene_d["maxiter"],
-                          state=state)
+    maxiter = scene_d["maxiter"]
+    if groove is not None:
+        from .substrates.grooves import newton_budget
+
+        maxiter = newton_budget(maxiter, coarse is not None, len(X0))
+    if groove is not None and coarse is None and scene_d.get("line_factor", 1.0) > 1.0:
+        from .substrates.grooves import laid_on, solve_by_depth_continuation
+
+        prob, s, p, info = solve_by_depth_continuation(
+            lambda g: DropProblem(laid_on(m, g), D0, m.T, m.line, scene_d["bond"], g.area, 1.0,
+                                  groove=g), groove,
+            dict(gtol=scene_d["gtol"], maxiter=maxiter, state=state))
+    else:
+        s, p, info = minimise(prob, s0, gtol=scene_d["gtol"], maxiter=maxiter, state=state)
     seed = s      # finer levels are seeded from the level as built (its uv, its s)
-    prob, m, s, p, info, maint = maintain_quality(
-        prob, m, s, p, info,
-        lambda X0, D, T: DropProblem(X0, D, T, m.line, scene_d["bond"], scene_d["wall"], 1.0,
-                                     groove=scene_d.get("groove")),
-        lambda pr, s_: minimise(pr, s_, gtol=scene_d["gtol"], maxiter=scene_d["maxiter"],
-                                state=state), force=force)
+    if groove is None:
+        prob, m, s, p, info, maint = maintain_quality(
+            prob, m, s, p, info,
+            lambda X0, D, T: DropProblem(X0, D, T, m.line, scene_d["bond"], scene_d["wall"],
+                                         1.0),
+            lambda pr, s_: minimise(pr, s_, gtol=scene_d["gtol"], maxiter=maxiter,
+                                    state=state), force=force)
+    else:
+        # explicit grooves rebuild every finer level on the coarser solution instead
+        # (substrates.remesh); their family is not the ring family, so nothing to keep
+        from .substrates.grooves import no_maintenance
+
+        maint = no_maintenance(mesh_quality(prob.positions(s), m.T, prob.D))
     X = prob.positions(s)
-    q = mesh_quality(X, m.T, m.D)
+    q = mesh_quality(X, m.T, prob.D)
     if q["inverted"] or q["min_quality"] < 1e-3:
         raise ConvergenceError("mesh minimiser produced an invalid mesh", info["iterations"],
                                info["residual"], dict(state, quality=q, s=s))
@@ -146,10 +179,11 @@ def _level(scene_d, n, theta0, seeds=(), force=False):
             "contact_angle_parallel": apar, "contact_angle_perpendicular": aper,
             "height": float(X[:, 2].max()), "lv_area": parts["A"], "contact_area": parts["Asl"],
             "energy": parts["E"], "pressure": p, "volume": parts["V"]}
+    # remeshed groove levels are not a self-similar family: h^2 error estimate
     hexa = bool(np.all(np.diff(m.ring_start)[1:] == 6 * np.arange(1, n + 1))) \
-        and not maint["rebuilt"]
+        and not maint["rebuilt"] and groove is None
     return dict(vals=vals, X=X, T=m.T, s=seed, uv=m.uv, line=m.line, info=info, quality=q,
-                ring=ring, hex=hexa, maintenance=maint)
+                ring=ring, hex=hexa, maintenance=maint, n=n)
 
 
 def _interp_rings(uv_c, s_c, uv_f):
@@ -175,31 +209,21 @@ def _interp_rings(uv_c, s_c, uv_f):
 
 
 def _groove_mode(scene, grooves):
-    """"explicit" for sinusoidal grooves under drops up to 10 pitches in base radius (20
-    grooves wide; the resolution floor of :func:`_groove_rings` then stays affordable),
-    "effective" otherwise; an explicit request on rectangular grooves is refused."""
-    sub = scene.substrate
-    if grooves == "explicit" and sub.profile != "sinusoidal":
-        raise InputError("grooves", "explicit", "'effective' for rectangular grooves (the "
-                         "explicit model resolves sinusoidal grooves only)")
+    """"explicit" or "effective" for a grooved scene (see
+    :func:`.substrates.grooves.auto_mode` for what "auto" picks)."""
     if grooves != "auto":
         return grooves
-    from .build import cap_radius
+    from .substrates.grooves import auto_mode
 
-    th = float(scene.contact_angle)
-    a = cap_radius(float(scene.volume), th) * math.sin(math.radians(th))
-    return "explicit" if (sub.profile == "sinusoidal" and a <= 10 * sub.pitch) else "effective"
+    return auto_mode(scene)
 
 
-def _groove_rings(scene, n1):
-    """Raise n1 so the coarsest level has >= 2 contact-line vertices per groove crossing
-    (the footprint perimeter crosses ~4 a / pitch grooves; level n has 6 n vertices)."""
-    from .build import cap_radius
+def _groove_rings(scene, n1, delta=None):
+    """(n1, line factor) meeting the explicit groove model's resolution floor
+    (:func:`.substrates.grooves.explicit_resolution`)."""
+    from .substrates.grooves import explicit_resolution
 
-    th = float(scene.contact_angle)
-    a = cap_radius(float(scene.volume), th) * math.sin(math.radians(th))
-    need = 8.0 * a / (3.0 * scene.substrate.pitch)
-    return max(n1, 2 * math.ceil(need / 2))
+    return explicit_resolution(scene, n1, delta)
 
 
 def _sanity(keys, best, raw, err, levels, scene):
@@ -308,17 +332,21 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         solve.
     delta : float, optional
         Smoothing width of stripe edges and groove-edge pinning lines [m]; default a
-        tenth of the narrower stripe.
+        tenth of the narrower stripe. On explicit rectangular grooves the width over which
+        a ridge flank rises (and the Cassie stripe edges), default 0.4 min(ridge, gap).
     gtol : float
         Relative projected-gradient norm that counts as the discrete minimum [-].
     maxiter : int
         Newton iterations per resolution.
     grooves : {"auto", "explicit", "effective"}
-        Grooved substrates: "explicit" resolves sinusoidal grooves (contact line on
-        z = f(y), :mod:`mixwet.wetting.mesh.substrates.grooves`); "effective" is the
-        anisotropic model for drops much wider than the pitch
+        Grooved substrates: "explicit" resolves the grooves (sinusoids: contact line on
+        z = f(y), :mod:`mixwet.wetting.mesh.substrates.grooves`; rectangular ridges: the
+        Wenzel or Cassie state, :mod:`mixwet.wetting.mesh.substrates.rectangular`);
+        "effective" is the anisotropic model for drops much wider than the pitch
         (:mod:`mixwet.wetting.mesh.substrates.effective`); "auto" takes explicit for
-        sinusoidal grooves when the drop's base radius is at most 10 pitches.
+        drops of base radius up to 100 pitches (sinusoids) or 10 pitches (rectangular),
+        falling back to effective where both apply and the explicit solve fails
+        (``extra["explicit_failure"]`` then says why).
 
     Returns
     -------
@@ -361,21 +389,30 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
             math.sqrt(0.25 / tol) / 2))
     L = float(scene.volume) ** (1.0 / 3.0)
     gamma = float(scene.surface_tension)
-    groove = None
+    groove, line_factor = None, 1.0
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None:
-        grooves = _groove_mode(scene, grooves)
+        asked, grooves = grooves, _groove_mode(scene, grooves)
+        from .substrates.grooves import effective_applies
+
+        if asked == "auto" and grooves == "explicit" and effective_applies(scene):
+            # where both models apply, auto falls back to the effective one if the
+            # explicit one cannot solve the scene (and says so in extra)
+            kw = dict(rings=rings, extrapolate=extrapolate, delta=delta, gtol=gtol,
+                      maxiter=maxiter)
+            try:
+                return solve_mesh(scene, tol, grooves="explicit", **kw)
+            except ConvergenceError as e:
+                r = solve_mesh(scene, tol, grooves="effective", **kw)
+                return r.replace(extra=dict(r.extra, explicit_failure=str(e)),
+                                 wall_time=time.perf_counter() - t0)
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None \
             and grooves == "explicit":
-        from .substrates.grooves import GrooveSurface
+        from .substrates.grooves import explicit_setup
 
-        sub = scene.substrate
-        L0 = float(scene.volume) ** (1.0 / 3.0)
-        groove = GrooveSurface(sub.pitch / L0, sub.depth / L0, -_young_cos(scene))
-        cw = sub.roughness * _young_cos(scene)
-        th_w = math.degrees(math.acos(max(-0.999, min(0.999, cw))))
-        _wall = (groove.area, th_w, {"grooves": "explicit"})
+        groove, _wall = explicit_setup(scene, L, delta)
         if rings is None:
-            n1 = _groove_rings(scene, n1)
+            n1, line_factor = _groove_rings(scene, n1, delta)
+            _wall[2]["line_factor"] = line_factor   # > 1: mesh graded towards the line
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None:
         from .substrates.effective import solve_grooved_effective
 
@@ -390,11 +427,13 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
                "y0": wextra.get("y0", 0.0),
                "isotropic": isinstance(scene.substrate, Flat) or (
                    isinstance(scene.substrate, Grooved) and scene.substrate.depth == 0.0),
-               "maxiter": int(maxiter),
+               "maxiter": int(maxiter), "line_factor": line_factor,
                "state": {"scene": scene, "volume": float(scene.volume)}}
     bond = scene_d["bond"]
     kind = "axisym" if (bond > 2.0 or theta0 > 150.0) else "cap"
     kinds = [kind] if bond == 0 else [kind, "cap" if kind == "axisym" else "axisym"]
+    if groove is not None:   # explicit grooves: the levels after the first start from the
+        kinds = kinds[:1]    # coarser solution, so another cap start rarely helps: fail fast
     for i, k in enumerate(kinds):
         # the preferred start, then the other one if Newton fails from it
         scene_d["profile"] = _start_profile(theta0, bond, k)
@@ -429,12 +468,21 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
                 # seeds from levels of >= 6 rings only: coarser interpolants are rougher
                 # than the cap itself (measured: Newton needs more steps from them)
                 prev = [(sols[k]["s"], sols[k]["uv"]) for k in levels[max(0, i - 2):i] if k >= 6]
-                sols[n] = _level(scene_d, n, theta0, prev)
-        _one_family(sols, levels, scene_d, theta0)
+                coarse = None
+                if scene_d.get("groove") is not None:   # the next coarser solved level
+                    coarse = max((sols[k] for k in sols if k < n), key=lambda d: d["n"],
+                                 default=None)
+                sols[n] = _level(scene_d, n, theta0, prev, coarse=coarse)
+        if scene_d.get("groove") is None:
+            _one_family(sols, levels, scene_d, theta0)
         lv = [sols[n] for n in levels]
         spoke = () if scene_d["isotropic"] or not all(s.get("hex", False) for s in lv) else (
             "base_diameter_parallel",)
         keys, best, err_vec, raw = _extrapolate(lv, levels, extrapolate, spoke)
+        if scene_d.get("groove") is not None:
+            from .substrates.grooves import observed_order_error
+
+            err_vec = observed_order_error(raw, err_vec, keys)
         err = _estimate(keys, best, err_vec)
         if err <= tol or rings is not None:
             break

@@ -260,7 +260,7 @@ def solve_grooved_effective(scene, tol, solve, **options):
         raise ConvergenceError(
             f"effective groove model: the drop ({2 * a_w:.3g} m wide) is not much wider than the "
             f"pitch ({sub.pitch:.3g} m); it needs a base radius >= 10 pitches (use "
-            "grooves='explicit' for sinusoidal grooves)", 0, 0.25 * sub.pitch / a_w,
+            "grooves='explicit')", 0, 0.25 * sub.pitch / a_w,
             {"scene": scene})
     coarse = []     # (b, f) of the coarse regula falsi probes: a slope for the edge search
     # theta_perp falls as the band widens; at b = 1.05 a_W the band does not bind
