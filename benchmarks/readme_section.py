@@ -127,8 +127,8 @@ def render(h: dict) -> str:
           "with gravity the solved energy never above the spherical cap's of the same volume and angle, symmetric "
           "scenes give symmetric drops, footprint inverse round trips), runs the stability grid above, and feeds "
           "a battery of bad inputs through the CLI and the API: each must give one line naming the problem, "
-          "exit code 2, no traceback and no half-written output. Known violations are kept as skipped tests "
-          "whose reason names the bug (`python -m pytest tests/stress -rs` lists them).", END]
+          "exit code 2, no traceback and no half-written output. A known violation is kept as a skipped test "
+          "whose reason names the bug; none is open (`python -m pytest tests/stress -rs` would list them).", END]
     return "\n".join(L)
 
 
