@@ -134,22 +134,7 @@ def test_rectangular_profile_fields_are_consistent():
         -0.5 * g.roughness * 0.5, rel=1e-13)
 
 
-def test_rectangular_problem_derivatives():
-    # as test_mesh_substrates.test_groove_problem_derivatives, on the rectangular profile
-    r, z, _ = cap_profile(70.0)
-    m = build_from_profile(r, z, 3)
-    g = rectangular_profile(0.3, 0.08, 0.15, -0.3, 0.05)
-    pr = DropProblem(m.X, m.D, m.T, m.line, 1.3, g.area, 1.0, groove=g)
-    s = np.random.default_rng(2).normal(size=pr.N) * 0.03
-    E, gr, V0, gV, H = pr.evaluate(s, p=0.9)
-
-    def fd(f, x, eps=1e-6):
-        return np.array([(f(x + d) - f(x - d)) / (2 * eps) for d in np.eye(x.size) * eps])
-
-    assert np.abs(fd(lambda x: pr.evaluate(x, hessian=False)[0], s) - gr).max() < 1e-7
-    assert np.abs(fd(pr.volume_only, s) - gV).max() < 1e-7
-    Hn = fd(lambda x: (lambda o: o[1] - 0.9 * o[3])(pr.evaluate(x, hessian=False)), s)
-    assert np.abs(Hn - H.toarray()).max() < 1e-6 * max(1.0, np.abs(Hn).max())
+# the rectangular profile's derivatives: test_mesh_substrates.test_groove_problem_derivatives
 
 
 def test_state_choice():

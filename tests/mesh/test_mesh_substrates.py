@@ -130,14 +130,30 @@ def test_zero_depth_grooves_are_flat():
 
 # --- explicit sinusoidal grooves ---------------------------------------------------------
 
-def test_groove_problem_derivatives():
-    # contact line on z = f(y): chain rule incl. f'' term, substrate volume and gravity
-    # fields; finite differences as in test_mesh_kernels (1e-7 separates formula errors)
+def _sinusoidal_grooves():
     from mixwet.wetting.mesh.substrates.grooves import GrooveSurface
 
+    return GrooveSurface(0.3, 0.08, -0.3)
+
+
+def _rectangular_grooves():
+    from mixwet.wetting.mesh.substrates.rectangular import rectangular_profile
+
+    return rectangular_profile(0.3, 0.08, 0.15, -0.3, 0.05)
+
+
+# Hessian tolerance: 1e-7 absolute separates formula errors on the sinusoid; the rectangular
+# profile's rounded flanks (width 0.05) have curvatures ~ depth / 0.05^2, so its central
+# differences carry ~1e-7 |H| of truncation error: 1e-6 max(1, |H|) there
+@pytest.mark.parametrize("surface,h_tol,relative", [(_sinusoidal_grooves, 1e-7, False),
+                                                    (_rectangular_grooves, 1e-6, True)],
+                         ids=["sinusoidal", "rectangular"])
+def test_groove_problem_derivatives(surface, h_tol, relative):
+    # contact line on z = f(y): chain rule incl. f'' term, substrate volume and gravity
+    # fields; finite differences as in test_mesh_kernels (1e-7 separates formula errors)
     r, z, _ = cap_profile(70.0)
     m = build_from_profile(r, z, 3)
-    g = GrooveSurface(0.3, 0.08, -0.3)
+    g = surface()
     pr = DropProblem(m.X, m.D, m.T, m.line, 1.3, g.area, 1.0, groove=g)
     s = np.random.default_rng(2).normal(size=pr.N) * 0.03
     E, gr, V, gV, H = pr.evaluate(s, p=0.9)
@@ -148,7 +164,7 @@ def test_groove_problem_derivatives():
     assert np.abs(fd(lambda x: pr.evaluate(x, hessian=False)[0], s) - gr).max() < 1e-7
     assert np.abs(fd(pr.volume_only, s) - gV).max() < 1e-7
     Hn = fd(lambda x: (lambda o: o[1] - 0.9 * o[3])(pr.evaluate(x, hessian=False)), s)
-    assert np.abs(Hn - H.toarray()).max() < 1e-7
+    assert np.abs(Hn - H.toarray()).max() < h_tol * (max(1.0, np.abs(Hn).max()) if relative else 1.0)
 
 
 def test_explicit_groove_volume_by_independent_integration():
