@@ -78,7 +78,7 @@ class GrooveSurface:
             lambda y: -0.5 * self.f(y) ** 2,
             lambda y: -self.f(y) * self.df(y), "groove gravity")
 
-    def scaled(self, t: float) -> "GrooveSurface":
+    def scaled(self, t: float) -> GrooveSurface:
         """The same grooves with the depth times ``t`` [-]."""
         return GrooveSurface(self.pitch, t * self.depth, self.w0)
 
