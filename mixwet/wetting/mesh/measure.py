@@ -56,7 +56,8 @@ def side_view(X: np.ndarray, E: np.ndarray, axis: int, centre: np.ndarray, npts:
 
 
 def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray) -> dict:
-    """Triangle validity: inverted count (normal against the move field) and min quality.
+    """Triangle validity: inverted count (normal against the move field), min and mean
+    quality and the smallest interior angle [deg].
 
     Quality is 2 r_in / r_circ (1 for equilateral, 0 for degenerate).
     """
@@ -71,8 +72,12 @@ def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray) -> dict:
     s = 0.5 * (la + lb + lc)
     # r_in = A / s, r_circ = la lb lc / (4 A)  ->  2 r_in / r_circ = 8 A^2 / (s la lb lc)
     q = 2.0 * area2 ** 2 / (s * la * lb * lc)
+    # smallest angle: opposite the shortest edge (law of cosines on the sorted lengths)
+    e = np.sort(np.stack([la, lb, lc], 1), 1)
+    cmin = (e[:, 1] ** 2 + e[:, 2] ** 2 - e[:, 0] ** 2) / (2.0 * e[:, 1] * e[:, 2])
+    amin = float(np.degrees(np.arccos(np.clip(cmin, -1.0, 1.0))).min())
     return {"inverted": inverted, "min_quality": float(q.min()), "mean_quality": float(q.mean()),
-            "triangles": len(T), "vertices": len(X)}
+            "min_angle_deg": amin, "triangles": len(T), "vertices": len(X)}
 
 
 def _lsq(A, b):

@@ -36,7 +36,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 from .measure import mesh_quality
-from .quality import equiangulate, triangle_min_angle_deg
+from .quality import equiangulate
 
 __all__ = ["Q_MIN", "maintain_quality", "redistribute"]
 
@@ -215,12 +215,11 @@ def _eval_at(table, F, F0, rings, ang):
 
 
 def _report(X, T, D):
-    q = mesh_quality(X, T, D)
-    q["min_angle_deg"] = float(triangle_min_angle_deg(X, T).min())
-    return q
+    return mesh_quality(X, T, D)      # min quality and min angle
 
 
-def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q_min=Q_MIN):
+def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q_min=Q_MIN,
+                     before=None):
     """Keep a converged level's mesh well shaped (see the module text).
 
     Parameters
@@ -241,6 +240,8 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
         Maintain even above ``q_min`` (a level rebuilt for consistency with its neighbours).
     q_min : float
         Min quality [-] below which the level is maintained.
+    before : dict, optional
+        ``mesh_quality`` of the level at ``s``, if the caller has it.
 
     Returns
     -------
@@ -251,7 +252,8 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
         before and after.
     """
     X = prob.positions(s)
-    before = _report(X, mesh.T, mesh.D)
+    if before is None:
+        before = _report(X, mesh.T, mesh.D)
     rep = {"rebuilt": False, "rebuilds": 0, "failed_rebuilds": 0, "flips": 0, "flip_rounds": 0, "newton_iterations": 0,
            "min_quality_before": before["min_quality"],
            "min_angle_before_deg": before["min_angle_deg"]}

@@ -153,21 +153,23 @@ def _level(scene_d, n, theta0, seeds=(), force=False, coarse=None):
     else:
         s, p, info = minimise(prob, s0, gtol=scene_d["gtol"], maxiter=maxiter, state=state)
     seed = s      # finer levels are seeded from the level as built (its uv, its s)
+    q = mesh_quality(prob.positions(s), m.T, prob.D)
     if groove is None:
         prob, m, s, p, info, maint = maintain_quality(
             prob, m, s, p, info,
             lambda X0, D, T: DropProblem(X0, D, T, m.line, scene_d["bond"], scene_d["wall"],
                                          1.0),
             lambda pr, s_: minimise(pr, s_, gtol=scene_d["gtol"], maxiter=maxiter,
-                                    state=state), force=force)
+                                    state=state), force=force, before=q)
     else:
         # explicit grooves rebuild every finer level on the coarser solution instead
         # (substrates.remesh); their family is not the ring family, so nothing to keep
         from .substrates.grooves import no_maintenance
 
-        maint = no_maintenance(mesh_quality(prob.positions(s), m.T, prob.D))
+        maint = no_maintenance(q)
     X = prob.positions(s)
-    q = mesh_quality(X, m.T, prob.D)
+    if maint["rebuilt"]:
+        q = mesh_quality(X, m.T, prob.D)
     if q["inverted"] or q["min_quality"] < 1e-3:
         raise ConvergenceError("mesh minimiser produced an invalid mesh", info["iterations"],
                                info["residual"], dict(state, quality=q, s=s))
