@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from .geometry import cross
+
 __all__ = ["edges", "section", "side_view", "mesh_quality"]
 
 
@@ -90,10 +92,13 @@ def _lsq(A, b):
 
 
 def _fourier(phi, K):
-    cols = [np.ones_like(phi)]
-    for k in range(1, K + 1):
-        cols += [np.cos(k * phi), np.sin(k * phi)]
-    return np.stack(cols, 1)
+    """Columns 1, cos phi, sin phi, ..., cos K phi, sin K phi."""
+    kp = np.arange(1, K + 1)[None, :] * phi[:, None]
+    F = np.empty((len(phi), 2 * K + 1))
+    F[:, 0] = 1.0
+    F[:, 1::2] = np.cos(kp)
+    F[:, 2::2] = np.sin(kp)
+    return F
 
 
 _ROWS: dict = {}
@@ -152,7 +157,7 @@ def footprint_and_angles(X, T, line, ring, n, K=5, local=False):
     band = rt.min(1) >= n - 2
     Tb = T[band]
     a, b, cc = X[Tb[:, 0]], X[Tb[:, 1]], X[Tb[:, 2]]
-    nrm = np.cross(b - a, cc - a)
+    nrm = cross(b - a, cc - a)
     th = np.degrees(np.arccos(np.clip(nrm[:, 2] / np.linalg.norm(nrm, axis=1), -1, 1)))
     cen = (a + b + cc) / 3.0
     ph = np.arctan2(cen[:, 1] - centre[1], cen[:, 0] - centre[0])

@@ -48,7 +48,7 @@ class DropProblem:
         self._Dt = D[T]                                            # (M, 3, 3)
         self._rows = np.broadcast_to(T[:, :, None], (M, 3, 3)).ravel()
         self._cols = np.broadcast_to(T[:, None, :], (M, 3, 3)).ravel()
-        e = np.stack([line, np.roll(line, -1)], 1)
+        e = np.stack([line, np.concatenate((line[1:], line[:1]))], 1)   # (i, i + 1)
         self._Dl = D[e][:, :, :2]                                  # (m, 2, 2)
         self._lrows = np.broadcast_to(e[:, :, None], (len(e), 2, 2)).ravel()
         self._lcols = np.broadcast_to(e[:, None, :], (len(e), 2, 2)).ravel()
@@ -119,7 +119,8 @@ class DropProblem:
         Z = float((n[:, 2] * 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)).sum()) / 24.0
         P = X[self.line, :2]
         Ew = wall_terms(P, self.wall, hessian=False)[0]
-        Asl = 0.5 * np.sum(P[:, 0] * np.roll(P[:, 1], -1) - np.roll(P[:, 0], -1) * P[:, 1])
+        Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0)
+        Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
         V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
         if self.groove is not None:
             V += self._sub(X, self.groove.volume)[0]
