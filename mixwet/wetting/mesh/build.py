@@ -26,7 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RingMesh", "ProfileTable", "profile_table", "ring_counts", "build_from_profile",
+__all__ = ["RingMesh", "ProfileTable", "profile_table", "cap_table", "ring_counts",
+           "build_from_profile",
            "cap_profile", "stitch", "stretched_start", "start_stretch"]
 
 # Footprint stretch of the start meshes built by build_from_profile in this context (1 =
@@ -220,6 +221,28 @@ def profile_table(r: np.ndarray, z: np.ndarray) -> ProfileTable:
     z = np.asarray(z, float)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
     return ProfileTable(s, r, z, np.gradient(r, s), np.gradient(z, s))
+
+
+def cap_table(theta_deg: float, volume: float = 1.0, npts: int = 4001) -> ProfileTable:
+    """:class:`ProfileTable` of the spherical cap of ``volume`` [length^3] and contact angle
+    ``theta_deg`` [deg] in closed form: the points of :func:`cap_profile`, arc length R alpha
+    and the exact unit tangent (cos alpha, -sin alpha), with alpha the polar angle.
+
+    Examples
+    --------
+    The chord-summed table of the same points agrees to its own discretisation error
+    (arc length ~4e-9; tangents ~1e-8 inside, first order at the two ends):
+
+    >>> t = cap_table(60.0)
+    >>> p = profile_table(*cap_profile(60.0)[:2])
+    >>> bool(np.allclose(t.s, p.s, rtol=0, atol=1e-8) and np.allclose(t.dz, p.dz, atol=1e-3))
+    True
+    """
+    th = math.radians(theta_deg)
+    R = cap_radius(volume, theta_deg)
+    al = np.linspace(0.0, th, npts)
+    return ProfileTable(R * al, R * np.sin(al), R * (np.cos(al) - math.cos(th)), np.cos(al),
+                        -np.sin(al))
 
 
 @functools.lru_cache(maxsize=64)

@@ -19,7 +19,7 @@ from ..._validate import choice, in_range
 from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Flat, Grooved, Striped
-from .build import build_from_profile, cap_profile, profile_table
+from .build import build_from_profile, cap_profile, cap_table, profile_table
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
 from .remesh import maintain_quality
@@ -439,7 +439,8 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
     for i, k in enumerate(kinds):
         # the preferred start, then the other one if Newton fails from it
         scene_d["profile"] = _start_profile(theta0, bond, k)
-        scene_d["table"] = profile_table(*scene_d["profile"])
+        scene_d["table"] = (cap_table(theta0) if (k == "cap" or bond == 0)
+                            else profile_table(*scene_d["profile"]))
         try:
             return _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
                                  wextra, t0)
