@@ -12,7 +12,7 @@ why this scene), with its base diameters parallel and perpendicular to the strip
 
 Timing: mixwet's ``solve_mesh`` is timed inside this process (perf_counter around the
 call, after one warm-up call so scipy's import is not counted); Evolver by its own
-``clock`` inside its command file (process start not counted). Both best of ``--repeat``.
+``clock`` inside its command file (process start not counted). Both best of ``--repeat`` (on the flat scenes the repeats of the two codes are interleaved).
 For each accuracy level 1e-3, 1e-4, 1e-5 the report gives the cheapest run of each that
 reaches it in relative base-radius error (striped: the larger of the two base-diameter
 errors) and the ratio mixwet time / Evolver best-mode time (goal <= 1), and the exponent
@@ -101,26 +101,39 @@ def best_of(f, repeat):
 
 
 def bench_flat(repeat: int, have_se: bool):
-    rows = []
+    """Both codes on the flat scenes, best of ``repeat``. The repeats are interleaved (one
+    pass of every mixwet run and every Evolver run, ``repeat`` times), so a slow spell of
+    the shared machine falls on both codes alike rather than on whichever ran then."""
     solve_mesh(Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0), rings=4)  # warm-up
+    best: dict = {}
+
+    def keep(key, seconds, out):
+        if key not in best or seconds < best[key][0]:
+            best[key] = (seconds, out)
+
+    with tempfile.TemporaryDirectory() as d:
+        for _ in range(repeat):
+            for c in A_REF:
+                scene = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0, density=c,
+                              gravity=1.0)
+                for n in MIX_RINGS:
+                    keep((c, "mixwet", n), *best_of(lambda s=scene, n=n: solve_mesh(s, rings=n), 1))
+                if have_se:
+                    for model, lev in SE_RUNS:
+                        o = evolver_mound(c, model, lev, Path(d))
+                        keep((c, "evolver", (model, lev)), o["clock"], o)
+    rows = []
     for c, aref in A_REF.items():
-        scene = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0, density=c, gravity=1.0)
         for n in MIX_RINGS:
-            t, r = best_of(lambda scene=scene, n=n: solve_mesh(scene, rings=n), repeat)
+            t, r = best[(c, "mixwet", n)]
             rows.append(dict(c=c, code="mixwet", mode=f"extrapolated n={n}", vertices=sum(r.extra["vertices"]),
                              finest_vertices=r.extra["vertices"][-1], error=abs(r.base_radius / aref - 1),
                              estimate=r.error_estimate, seconds=t))
-        if have_se:
-            with tempfile.TemporaryDirectory() as d:
-                for model, lev in SE_RUNS:
-                    best = None
-                    for _ in range(repeat):
-                        o = evolver_mound(c, model, lev, Path(d))
-                        best = o if best is None or o["clock"] < best["clock"] else best
-                    rows.append(dict(c=c, code="evolver", mode=f"{model} r{lev}", vertices=best["vertices"],
-                                     finest_vertices=best["vertices"],
-                                     error=abs(best["base_radius"] / aref - 1), estimate=math.nan,
-                                     seconds=best["clock"]))
+        for model, lev in (SE_RUNS if have_se else []):
+            t, o = best[(c, "evolver", (model, lev))]
+            rows.append(dict(c=c, code="evolver", mode=f"{model} r{lev}", vertices=o["vertices"],
+                             finest_vertices=o["vertices"], error=abs(o["base_radius"] / aref - 1),
+                             estimate=math.nan, seconds=t))
     return rows
 
 

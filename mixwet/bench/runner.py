@@ -172,7 +172,9 @@ def _step_wetting(out: Path, quick: bool, res: dict):
 def _step_mesh(out: Path, quick: bool, res: dict):
     d = out / "mesh"
     d.mkdir(exist_ok=True)
-    args = ["--out", str(d), "--repeat", "1" if quick else "3"]
+    # best of 5 for both codes: Evolver's clock on its 182-vertex run varied 9.0-13.8 ms
+    # between full runs with best of 3
+    args = ["--out", str(d), "--repeat", "1" if quick else "5"]
     rc, s = _sh([sys.executable, str(scripts_dir() / "bench_mesh.py"), *args], out / "logs" / "mesh.log")
     res["mesh"] = {"rc": rc, "seconds": s, "args": " ".join(args[2:])}
     if rc == 0:
