@@ -143,10 +143,10 @@ def _rectangular_grooves():
 
 
 # Hessian tolerance: 1e-7 absolute separates formula errors on the sinusoid; the rectangular
-# profile's rounded flanks (width 0.05) have curvatures ~ depth / 0.05^2, so its central
-# differences carry ~1e-7 |H| of truncation error: 1e-6 max(1, |H|) there
+# profile's rounded flanks (width 0.05) have curvatures ~ depth / 0.05^2 and |H| up to 25,
+# where the central differences differ from H by 1.2e-7 (measured, 4.6e-9 |H|): 2e-8 |H|
 @pytest.mark.parametrize("surface,h_tol,relative", [(_sinusoidal_grooves, 1e-7, False),
-                                                    (_rectangular_grooves, 1e-6, True)],
+                                                    (_rectangular_grooves, 2e-8, True)],
                          ids=["sinusoidal", "rectangular"])
 def test_groove_problem_derivatives(surface, h_tol, relative):
     # contact line on z = f(y): chain rule incl. f'' term, substrate volume and gravity

@@ -298,7 +298,7 @@ class DropProblem:
         so one or two volume-only evaluations reach round-off.
 
         Round-off level is ``_VTOL`` relative: the volume is a sum over M triangles,
-        whose rounding error grows like sqrt(M) ulp (measured up to 1.1e-15 at M = 1500),
+        whose rounding error grows like sqrt(M) ulp (measured up to 1.1e-15 over the solves of rings 4, 8, 16, meshes of up to 6144 triangles),
         so a target at 1e-15 was met only by chance and cost up to 8 extra evaluations.
         """
         s = s.copy()

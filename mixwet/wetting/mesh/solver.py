@@ -256,8 +256,9 @@ def _extrapolate(sols, levels, extrapolate, log_keys=()):
     h^2 ln h instead of h^2 (measured on the striped benchmark scene: n^2 x error drifts
     by -0.1 per doubling at 0 deg, settles at 90 deg). There the three levels are fitted
     to (1, h^2, h^2 ln h) exactly, and the error estimate is the size of that correction
-    over the h^2 value, |fit - h^2 extrapolation|, which bounded the true error by 4-40x
-    at n = 6..32 (benchmarks/bench_mesh.py, striped scene, against Evolver's limit).
+    over the h^2 value, |fit - h^2 extrapolation|, which was 10-37x the true error
+    at n = 6..32 and 1.3x at n = 4 (benchmarks/bench_mesh.py, striped scene, against
+    Evolver's limit).
     Diameters from the Fourier fit over all angles (flat substrates) average the spokes
     out and keep the h^2 law."""
     keys = list(sols[0]["vals"])
