@@ -20,6 +20,7 @@ _API = {
     "MixwetError": "mixwet.errors",
     "InputError": "mixwet.errors",
     "DataError": "mixwet.errors",
+    "DataFileError": "mixwet.errors",
     "ConvergenceError": "mixwet.errors",
     "MixwetWarning": "mixwet.errors",
     # properties

@@ -6,6 +6,9 @@
   parameter, the value received and the valid range.
 * :class:`DataError` (an :class:`InputError`): a malformed data file; names the file,
   the line and the column.
+* :class:`DataFileError`: a data file that mixwet itself reads (its bundled data, or the
+  folder named by ``MIXWET_DATA``) is missing or unreadable; names the file. Not an input
+  error: the installation is at fault, not the user's input.
 * :class:`ConvergenceError` (also a :class:`RuntimeError`): a solver did not reach its
   tolerance. It carries the state: iterations, residual and the point it stopped at.
 * :class:`MixwetWarning`: the class of every warning mixwet emits.
@@ -22,6 +25,7 @@ __all__ = [
     "MixwetError",
     "InputError",
     "DataError",
+    "DataFileError",
     "ConvergenceError",
     "MixwetWarning",
 ]
@@ -88,6 +92,25 @@ class DataError(InputError):
         self.value = value
         self.valid = valid
         self.detail = None
+
+
+class DataFileError(MixwetError):
+    """A data file that mixwet reads (bundled, or in the folder named by ``MIXWET_DATA``) is
+    missing or unreadable: names the file and the problem.
+
+    Not an :class:`InputError`, so no caller reports it as a problem with the user's input.
+
+    Examples
+    --------
+    >>> str(DataFileError("/site-packages/mixwet/_data/substrates.csv", "missing file"))
+    '/site-packages/mixwet/_data/substrates.csv: missing file (a data file mixwet reads; the installation is incomplete or MIXWET_DATA names the wrong folder)'
+    """
+
+    def __init__(self, path: Any, problem: str):
+        self.path = str(path)
+        self.problem = problem
+        super().__init__(f"{self.path}: {problem} (a data file mixwet reads; the installation is "
+                         "incomplete or MIXWET_DATA names the wrong folder)")
 
 
 class ConvergenceError(MixwetError, RuntimeError):

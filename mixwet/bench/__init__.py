@@ -1,7 +1,7 @@
-"""The project's benchmark report (``mixwet bench``) and numerical-stability grid.
+"""The numerical-stability grid (:mod:`mixwet.bench.stability`): every solver tier over
+contact angle, Bond number, volume and substrate parameters, and its summary table.
 
-* :mod:`mixwet.bench.runner`: runs every benchmark in one process group, writes the report.
-* :mod:`mixwet.bench.report`: renders ``report.md`` and ``headline.json``.
-* :mod:`mixwet.bench.stability`: the stability grid over every solver tier and its summary table.
-* :mod:`mixwet.bench.machine`: machine and versions stated in the report.
+The benchmark runner and its report (``mixwet bench``) live in the repository's
+``benchmarks/`` folder, beside the benchmark scripts they run; an installed mixwet without
+a source checkout says so.
 """

@@ -1,17 +1,25 @@
-"""``mixwet bench``: run every benchmark in one process group and write one report folder."""
+"""``mixwet bench``: run every benchmark in one process group and write one report folder.
+
+The benchmarks (scripts, runner and report) live in the repository's ``benchmarks/``
+folder, not in the package: from an installed wheel this command says in one line that it
+needs a source checkout, and exits 2.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
 HELP = "run all benchmarks (properties, tiers vs references, mesh cost, cold start, sweep, stability)"
+# the checkout this mixwet was imported from: <root>/mixwet/cli/bench.py
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "bench", help=HELP, description=HELP + ". Writes report.md, headline.json and PNG plots to "
-        "--out. The benchmark scripts come from the repository's benchmarks/ folder.")
+        "--out. Needs a source checkout: the benchmark scripts live in its benchmarks/ folder.")
     p.add_argument("--out", default="bench-report", help="report folder (default bench-report/)")
     p.add_argument("--quick", action="store_true", help="small sizes: about a minute on 2 cores")
     p.add_argument("--timeout", default=None,
@@ -22,7 +30,6 @@ def add_parser(subparsers):
 
 def run(args) -> int:
     from .._validate import in_range
-    from ..bench.runner import run_bench
 
     timeout = None
     if args.timeout is not None:
@@ -31,6 +38,14 @@ def run(args) -> int:
         except ValueError:
             timeout = args.timeout
         timeout = float(in_range("--timeout", timeout, 0, None, lo_open=True, unit="s"))
+    if not (ROOT / "benchmarks" / "runner.py").is_file():
+        print(f"error: mixwet bench needs a source checkout of mixwet (its benchmarks/ folder); this "
+              f"mixwet is installed in {ROOT / 'mixwet'}", file=sys.stderr)
+        return 2
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from benchmarks.runner import run_bench
+
     from ..errors import InputError, MixwetError
 
     t0 = time.perf_counter()

@@ -40,7 +40,7 @@ from pathlib import Path
 
 from .._paths import data_dir
 from .._validate import data_number
-from ..errors import DataError, InputError
+from ..errors import DataError, DataFileError, InputError
 
 __all__ = ["load_measured", "bundled_names"]
 
@@ -74,7 +74,10 @@ def bundled_names() -> list[str]:
     >>> "vazquez1995-methanol-water" in bundled_names()
     True
     """
-    return sorted(p.stem for p in (data_dir() / "measured").glob("*.csv"))
+    folder = data_dir().joinpath("measured")
+    if not folder.is_dir():
+        raise DataFileError(folder, "missing folder of the bundled measured data sets")
+    return sorted(p.name[:-4] for p in folder.iterdir() if p.name.endswith(".csv"))
 
 
 def _resolve(path_or_name) -> tuple[Path, bool]:
@@ -85,8 +88,8 @@ def _resolve(path_or_name) -> tuple[Path, bool]:
                 raise InputError("path_or_name", str(path_or_name), "an existing CSV file or a "
                                  "bundled name: " + ", ".join(bundled_names()))
             return p, False
-        b = data_dir() / "measured" / f"{path_or_name}.csv"
-        if b.exists():
+        b = data_dir().joinpath("measured", f"{path_or_name}.csv")
+        if b.is_file():
             return b, True
     raise InputError("path_or_name", path_or_name, "an existing CSV file or a bundled name: "
                      + ", ".join(bundled_names()))

@@ -10,8 +10,8 @@ from __future__ import annotations
 import json
 from functools import lru_cache
 
-from .._paths import data_dir
-from ..errors import DataError
+from .._paths import read_data_text
+from ..errors import DataFileError
 
 __all__ = ["constants", "cached_names", "cached_name"]
 
@@ -19,14 +19,12 @@ __all__ = ["constants", "cached_names", "cached_name"]
 @lru_cache(maxsize=1)
 def constants() -> dict:
     """The parsed constants cache (a dict; do not mutate)."""
-    path = data_dir() / "constants.json"
+    path, text = read_data_text("constants.json")
     try:
-        return json.loads(path.read_text())
-    except FileNotFoundError:
-        raise DataError(path, None, None, "missing file",
-                        "run `python data/build_constants.py` to build it") from None
+        return json.loads(text)
     except json.JSONDecodeError as e:
-        raise DataError(path, e.lineno, None, e.msg, "valid JSON") from None
+        raise DataFileError(path, f"not valid JSON at line {e.lineno}: {e.msg} (rebuild it with "
+                            "`python data/build_constants.py` in a source checkout)") from None
 
 
 @lru_cache(maxsize=1)

@@ -30,10 +30,11 @@ A string ``"name:key=value,key=value"`` applies overrides to a catalogue row; le
 from __future__ import annotations
 
 import csv
+import io
 from dataclasses import dataclass
 from functools import lru_cache
 
-from .._paths import data_dir
+from .._paths import read_data_text
 from .._validate import choice, data_number, in_range
 from ..errors import DataError, InputError
 
@@ -127,18 +128,12 @@ class Substrate:
 
 @lru_cache(maxsize=1)
 def _catalogue() -> dict[str, dict]:
-    path = data_dir() / "substrates.csv"
-    try:
-        fh = path.open(newline="")
-    except FileNotFoundError:
-        raise DataError(path, None, None, "missing file", "the bundled substrate catalogue") from None
+    path, text = read_data_text("substrates.csv")
     rows = {}
-    with fh:
-        reader = csv.DictReader(fh)
-        for line, row in enumerate(reader, start=2):
-            if not row.get("source"):
-                raise DataError(path, line, "source", row.get("source"), "a non-empty source")
-            rows[row["name"].strip().lower()] = _parse_row(path, line, row)
+    for line, row in enumerate(csv.DictReader(io.StringIO(text, newline="")), start=2):
+        if not row.get("source"):
+            raise DataError(path, line, "source", row.get("source"), "a non-empty source")
+        rows[row["name"].strip().lower()] = _parse_row(path, line, row)
     return rows
 
 

@@ -20,11 +20,12 @@ Equations of state (``eos``):
 from __future__ import annotations
 
 import csv
+import io
 from functools import lru_cache
 
 import numpy as np
 
-from .._paths import data_dir
+from .._paths import read_data_text
 from .._validate import choice, in_range
 from ..errors import DataError, InputError
 from .interfacial import (
@@ -46,9 +47,9 @@ _CONF_RANK = {"high": 4, "medium": 3, "low-medium": 2, "medium / low": 2, "low":
 def _dispersive_table() -> dict[str, tuple[float, str]]:
     """Liquid -> (dispersive fraction gamma_d/gamma [-], source); the highest-confidence row
     per liquid (first such row on ties)."""
-    path = data_dir() / "liquid_surface_tension_dispersive_polar_components.csv"
+    path, text = read_data_text("liquid_surface_tension_dispersive_polar_components.csv")
     best: dict[str, tuple[int, float, str]] = {}
-    with path.open(newline="") as fh:
+    with io.StringIO(text, newline="") as fh:
         for line, row in enumerate(csv.DictReader(fh), start=2):
             try:
                 tot = float(row["gamma_total_mN_per_m"])

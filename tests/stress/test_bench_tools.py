@@ -3,14 +3,22 @@ README section render from collected results, and --check catches drift."""
 
 import importlib.util
 import json
+import subprocess
+import sys
 import time
 from pathlib import Path
 
 import pytest
 
-from mixwet.bench.report import write_report
-from mixwet.bench.runner import run_bench, scripts_dir
 from mixwet.errors import MixwetError
+
+# the benchmark runner and report live in the repository's benchmarks/ folder, not the package
+REPO = Path(__file__).resolve().parents[2]
+if str(REPO) not in sys.path:
+    sys.path.insert(0, str(REPO))
+
+from benchmarks.reporting import write_report  # noqa: E402
+from benchmarks.runner import run_bench, scripts_dir  # noqa: E402
 
 
 def _readme_section():
@@ -92,7 +100,7 @@ def test_readme_section_matches_the_committed_report():
 
 
 def test_striped_ratios_reach_the_headline_and_the_readme(tmp_path):
-    # the mesh step's striped results (as mixwet.bench.runner._step_mesh reads them from
+    # the mesh step's striped results (as benchmarks/runner.py's _step_mesh reads them from
     # bench_mesh.py's striped_ratios.csv / striped_reference.json) reach headline.json, a level
     # one code did not reach becomes null (JSON has no NaN), and the README line names who
     # did not reach it; the numbers here are placeholders of the right shape, not measurements
@@ -124,3 +132,19 @@ def test_striped_ratios_reach_the_headline_and_the_readme(tmp_path):
     old = json.loads(text)
     del old["mesh_vs_evolver_striped"]
     assert "Striped" not in _readme_section().render(old)
+
+
+def test_installed_bench_says_it_needs_a_checkout(tmp_path):
+    # a copy of the package with no benchmarks/ beside it stands for a wheel install
+    import shutil
+
+    import mixwet
+
+    shutil.copytree(Path(mixwet.__file__).parent, tmp_path / "mixwet",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    r = subprocess.run([sys.executable, "-m", "mixwet", "bench", "--quick", "--out", str(tmp_path / "r")],
+                       cwd=tmp_path, capture_output=True, text=True,
+                       env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(tmp_path)})
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.count("\n") == 1 and "needs a source checkout" in r.stderr, r.stderr
+    assert not (tmp_path / "r").exists()

@@ -160,6 +160,8 @@ def write_report(out, res: dict) -> Path:
          f"took {res['total_seconds']:.0f} s.", "",
          f"Machine: {mc['cpu']}, {mc['cores']} logical cores, {_f(mc['ram_GiB'])} GiB RAM, {mc['os']}, "
          f"load average at start {mc['load_average']} (the machine is shared: read ratios, not absolute times).", "",
+         *([f"CPU extensions: {' '.join(mc['cpu_flags']) or 'unknown'}; BLAS: {'; '.join(mc['blas'])}.", ""]
+           if "blas" in mc else []),
          "Versions: " + ", ".join(f"{k} {val or 'not installed'}" for k, val in v.items()) + ".", ""]
     if res["errors"]:
         L += ["**Steps that failed in this run:**", ""] + [f"* {k}: {e}" for k, e in res["errors"].items()] + [""]

@@ -1,11 +1,14 @@
 """Run every mixwet benchmark in one process group and write one report folder.
 
 ``run_bench(out, quick)`` starts one child process in a new session (its own process
-group); that child runs the per-issue benchmark scripts in ``benchmarks/`` as its own
-subprocesses (so they share its group), measures the CLI cold start and the deviation
-sweep end to end, runs the numerical-stability grid in process, and writes
-``report.md``, ``headline.json`` and the PNG plots. An interrupt or a timeout kills the
-whole group at once: no benchmark is left running.
+group); that child runs the benchmark scripts beside this file as its own subprocesses
+(so they share its group), measures the CLI cold start and the deviation sweep end to
+end, runs the numerical-stability grid (:mod:`mixwet.bench.stability`) in process, and
+writes ``report.md``, ``headline.json`` and the PNG plots. An interrupt or a timeout
+kills the whole group at once: no benchmark is left running.
+
+Run it as ``mixwet bench`` or ``python benchmarks/run_all.py`` from a source checkout; it
+measures the checkout's mixwet (the repository root goes first on ``sys.path``).
 
 Every timing is reported next to a peer measured in the same run (a ratio) and every
 accuracy figure against a reference; the machine and the versions head the report.
@@ -24,14 +27,20 @@ import threading
 import time
 from pathlib import Path
 
+HERE = Path(__file__).resolve().parent
+if str(HERE.parent) not in sys.path:
+    sys.path.insert(0, str(HERE.parent))
+
+from mixwet.errors import InputError, MixwetError  # noqa: E402
+
 __all__ = ["run_bench", "scripts_dir", "STEPS"]
 
 STEPS = ("properties", "wetting", "mesh", "tiers", "cold_start", "deviations", "stability")
 
 
 def scripts_dir() -> Path:
-    """The repository's ``benchmarks/`` folder (next to the ``mixwet`` package) [path]."""
-    return Path(__file__).resolve().parent.parent.parent / "benchmarks"
+    """The repository's ``benchmarks/`` folder (where this file is) [path]."""
+    return HERE
 
 
 def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=print) -> Path:
@@ -60,11 +69,9 @@ def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=pr
     mixwet.errors.MixwetError
         If the benchmark group failed or timed out.
     """
-    from ..errors import MixwetError
-
     out = Path(out)
     _check_out(out)
-    cmd = [sys.executable, "-m", "mixwet.bench.runner", str(out)] + (["--quick"] if quick else [])
+    cmd = [sys.executable, str(HERE / "runner.py"), str(out)] + (["--quick"] if quick else [])
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True, bufsize=1)
 
@@ -92,8 +99,6 @@ def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=pr
 
 
 def _check_out(out: Path):
-    from ..errors import InputError
-
     if out.exists() and not out.is_dir():
         raise InputError("--out", str(out), "a folder (this path is a file)")
     try:
@@ -211,10 +216,10 @@ def _step_tiers(out: Path, quick: bool, res: dict):
     max relative error of base diameter and height. Time: best of the repeats, in process,
     after one warm-up solve of each tier.
     """
-    from ..wetting.axisym import solve_axisym
-    from ..wetting.cap import solve_cap
-    from ..wetting.solve import solve
-    from .stability import _scene
+    from mixwet.bench.stability import _scene
+    from mixwet.wetting.axisym import solve_axisym
+    from mixwet.wetting.cap import solve_cap
+    from mixwet.wetting.solve import solve
 
     repeat = 1 if quick else 3
     # axisym stops at 1e-9: the Bo = 1 reference is axisym at 1e-11 itself
@@ -307,7 +312,7 @@ def _step_deviations(out: Path, quick: bool, res: dict):
 
 
 def _step_stability(out: Path, quick: bool, res: dict):
-    from .stability import run_grid, summarize, summary_table
+    from mixwet.bench.stability import run_grid, summarize, summary_table
 
     t = time.perf_counter()
     cases = run_grid("small" if quick else "full")
@@ -368,8 +373,8 @@ def _plot_mesh_cost(path, runs):
 
 
 def _child(out: Path, quick: bool) -> int:
-    from .machine import machine_info, versions
-    from .report import write_report
+    from benchmarks.machine import machine_info, versions
+    from benchmarks.reporting import write_report
 
     out.mkdir(parents=True, exist_ok=True)
     (out / "logs").mkdir(exist_ok=True)
@@ -378,13 +383,9 @@ def _child(out: Path, quick: bool) -> int:
     t0 = time.perf_counter()
     res: dict = {"quick": quick, "machine": machine_info(), "versions": versions(),
                  "started_utc": time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()), "errors": {}}
-    have_scripts = scripts_dir().is_dir()
     steps = [("properties", _step_properties), ("wetting", _step_wetting), ("mesh", _step_mesh),
              ("tiers", _step_tiers), ("cold_start", _step_cold), ("deviations", _step_deviations), ("stability", _step_stability)]
     for name, fn in steps:
-        if name in ("properties", "wetting", "mesh") and not have_scripts:
-            res["errors"][name] = f"benchmark scripts not found in {scripts_dir()} (not a source checkout)"
-            continue
         t = time.perf_counter()
         print(f"[{time.perf_counter() - t0:6.1f} s] {name} ...", flush=True)
         try:
@@ -407,7 +408,7 @@ def _main(argv=None) -> int:
     quick = "--quick" in argv
     args = [a for a in argv if a != "--quick"]
     if len(args) != 1:
-        print("usage: python -m mixwet.bench.runner OUT [--quick]", file=sys.stderr)
+        print("usage: python benchmarks/runner.py OUT [--quick]", file=sys.stderr)
         return 2
     return _child(Path(args[0]), quick)
 
