@@ -196,7 +196,9 @@ def write_report(out, res: dict) -> Path:
               "Cost growth with vertex count (slope of log time against log vertices, runs with >= 700 "
               "vertices, recomputed here from `mesh/mesh_runs.csv`):", ""]
         L += [f"* {k}: time ~ vertices^{p:.2f}" for k, p in m["exponents"].items()]
-        L += ["", "![mesh cost](mesh_cost.png) ![mesh time vs error](mesh/time_vs_error.png)", "",
+        L += ["", "![mesh cost](mesh_cost.png) ![mesh time vs error](mesh/time_vs_error.png)"
+              + (" ![striped time vs error](mesh/striped_time_vs_error.png)"
+                 if (out / "mesh" / "striped_time_vs_error.png").exists() else ""), "",
               _section(out, "mesh"), ""]
     L += ["## Every tier on the same scene", ""]
     if "tiers" in h:

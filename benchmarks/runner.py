@@ -171,7 +171,8 @@ def _step_wetting(out: Path, quick: bool, res: dict):
     if rc == 0:
         res["wetting"]["cap"] = _read_csv(d / "cap_throughput.csv")[0]
         res["wetting"]["axisym"] = _read_csv(d / "axisym_time_vs_error.csv")
-        res["wetting"]["evolver"] = _read_csv(d / "evolver_vs_axisym.csv") if (d / "evolver_vs_axisym.csv").stat().st_size else []
+        se = d / "evolver_vs_axisym.csv"   # absent or empty where Surface Evolver (or its mound.fe) is missing
+        res["wetting"]["evolver"] = _read_csv(se) if se.exists() and se.stat().st_size else []
 
 
 def _step_mesh(out: Path, quick: bool, res: dict):

@@ -1,0 +1,108 @@
+"""Sphinx configuration of the mixwet docs (built by the suite, tests/docs, warnings as errors).
+
+    python -m sphinx -W -b html docs docs/_build/html
+
+The notebooks are shown as tutorials without re-running them (the suite executes them in
+tests/analysis/test_notebooks.py); ``MIXWET_DOCS_EXECUTE=1`` runs them for a site with
+their figures. The API pages are generated from ``mixwet.__all__`` on every build.
+"""
+
+import os
+import shutil
+import sys
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+ROOT = DOCS.parent
+sys.path.insert(0, str(ROOT))
+
+import mixwet  # noqa: E402
+
+project = "mixwet"
+author = "the mixwet developers"
+copyright = "2026, the mixwet developers"
+release = version = mixwet.__version__
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_nb",
+]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "jupyter_execute"]
+html_theme = "alabaster"
+html_static_path = []
+
+# API reference: numpydoc renders the docstrings; one page per public name
+autosummary_generate = True
+autodoc_typehints = "none"          # the numpydoc Parameters sections carry the types and units
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+
+# notebooks: shown as stored, executed only on request (the suite runs them already)
+nb_execution_mode = "force" if os.environ.get("MIXWET_DOCS_EXECUTE") else "off"
+nb_execution_raise_on_error = True
+nb_execution_timeout = 120
+myst_enable_extensions = ["dollarmath", "amsmath"]
+myst_heading_anchors = 3
+
+# the tutorials are the repository's notebooks/, copied in on each build (not kept in docs/)
+_TUT = DOCS / "tutorials"
+_TUT.mkdir(exist_ok=True)
+for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
+    if not (_TUT / nb.name).exists() or (_TUT / nb.name).read_bytes() != nb.read_bytes():
+        shutil.copyfile(nb, _TUT / nb.name)
+
+# the API page, from the curated public API (mixwet._API: name -> defining module)
+_LAYERS = [("Properties", "mixwet.properties"), ("Drops: scenes, tiers and results", "mixwet.wetting"),
+           ("Analysis", "mixwet.analysis"), ("Input and output", "mixwet.io"), ("Errors", "mixwet.errors")]
+
+
+def _write_api():
+    lines = ["API reference", "=============", "",
+             "The public API is ``mixwet.__all__``: every name below is importable as ``mixwet.<name>``.",
+             "Units are SI unless a docstring says otherwise (contact angles in degrees).", ""]
+    names = sorted(mixwet._API.items())
+    for title, prefix in _LAYERS:
+        mine = [n for n, mod in names if mod == prefix or mod.startswith(prefix + ".")]
+        if not mine:
+            continue
+        lines += [title, "-" * len(title), "", ".. currentmodule:: mixwet", "", ".. autosummary::",
+                  "   :toctree: generated", ""] + [f"   {n}" for n in mine] + [""]
+    text = "\n".join(lines)
+    path = DOCS / "api.rst"
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+_write_api()
+
+
+def _write_extra_figures():
+    # figures of the benchmark report that report.md itself does not show (e.g. a script's own plot)
+    report = ROOT / "benchmarks" / "report"
+    shown = (report / "report.md").read_text() if (report / "report.md").exists() else ""
+    extra = sorted(p.relative_to(report).as_posix() for p in report.rglob("*.png")
+                   if p.relative_to(report).as_posix() not in shown)
+    lines = [f"![{name}](../benchmarks/report/{name})\n\n`{name}`\n" for name in extra]
+    text = ("## Other figures of the report\n\n" + "\n".join(lines)) if extra else ""
+    path = DOCS / "_benchmark_figures.md"
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+_write_extra_figures()
+exclude_patterns.append("_benchmark_figures.md")
+
+
+def _drop_missing_glob(app, docname, source):
+    # docs/architecture.md is optional: without it, its glob entry would warn (and -W fail)
+    if docname == "index" and not list(DOCS.glob("architecture*.md")):
+        source[0] = source[0].replace("\narchitecture*\n", "\n")
+
+
+def setup(app):
+    app.connect("source-read", _drop_missing_glob)
