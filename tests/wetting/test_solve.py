@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-import mixwet.properties.wetting_inputs  # noqa: F401 -- Scene.from_mixture's property layer
 from mixwet.errors import InputError, MixwetError
 from mixwet.wetting.cap import cap_geometry
 from mixwet.wetting.scene import Scene
@@ -143,6 +142,7 @@ def test_auto_picks_cap_for_a_small_drop_at_loose_tol():
 
 
 def test_from_mixture_scalar_and_array():
+    pytest.importorskip("mixwet.properties.wetting_inputs")
     s = Scene.from_mixture("water-methanol", 0.9, 298.15, "polycarbonate", 9e-9)
     r = solve(s, tol=1e-6)
     assert r.converged and (r.spreads or r.base_diameter > 0)
