@@ -67,7 +67,8 @@ def test_wheel_in_fresh_venv_runs_readme_main_job(tmp_path):
         return subprocess.run(cmd, shell=True, cwd=work, env=env, capture_output=True, text=True,
                               timeout=1200)
 
-    r = sh(f"pip install -q {wheels[0]}")
+    # --no-compile: skip byte-compiling the dependencies at install time (Python compiles what it imports)
+    r = sh(f"pip install -q --no-compile {wheels[0]}")
     assert r.returncode == 0, r.stderr[-3000:]
     t_install = time.perf_counter() - t0 - t_build
     assert (venv / "bin" / "mixwet").exists()  # installed into the venv, not elsewhere
