@@ -45,7 +45,7 @@ numpydoc_xref_param_type = False
 # notebooks: shown as stored, executed only on request (the suite runs them already)
 nb_execution_mode = "force" if os.environ.get("MIXWET_DOCS_EXECUTE") else "off"
 nb_execution_raise_on_error = True
-nb_execution_timeout = 120
+nb_execution_timeout = 600         # per cell; the grooved notebook took over 120 s on a loaded machine
 myst_enable_extensions = ["dollarmath", "amsmath"]
 myst_heading_anchors = 3
 
@@ -55,6 +55,9 @@ _TUT.mkdir(exist_ok=True)
 for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
     if not (_TUT / nb.name).exists() or (_TUT / nb.name).read_bytes() != nb.read_bytes():
         shutil.copyfile(nb, _TUT / nb.name)
+
+# autosummary's pages are rebuilt each time: a stale page of a removed name would be an orphan
+shutil.rmtree(DOCS / "generated", ignore_errors=True)
 
 # the API page, from the curated public API (mixwet._API: name -> defining module)
 _LAYERS = [("Properties", "mixwet.properties"), ("Drops: scenes, tiers and results", "mixwet.wetting"),
