@@ -98,6 +98,29 @@ def _write_extra_figures():
 
 
 _write_extra_figures()
+
+
+def _write_cli():
+    # the command-line reference: each subcommand's own --help, as argparse renders it
+    import argparse
+
+    from mixwet.cli import build_parser
+
+    os.environ["COLUMNS"] = "100"   # argparse wraps its help to the terminal width
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    lines = ["# Command line", "", "`mixwet COMMAND --help` prints each of these. Numbers are SI unless a unit "
+             "is written (`9uL`, `5.2mm`); bad input is one line on stderr and exit code 2, a solve that "
+             "misses its tolerance exit code 1.", "", "```text", parser.format_help().rstrip(), "```", ""]
+    for name, p in sub.choices.items():
+        lines += [f"## `mixwet {name}`", "", "```text", p.format_help().rstrip(), "```", ""]
+    text = "\n".join(lines)
+    path = DOCS / "cli.md"
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+_write_cli()
 exclude_patterns.append("_benchmark_figures.md")
 
 

@@ -43,6 +43,13 @@ def test_notebooks_are_tutorials(site):
     assert names and all((site / "tutorials" / f"{n}.html").exists() for n in names)
 
 
+def test_cli_page_has_every_command(site):
+    from mixwet.cli import SUBCOMMANDS
+
+    page = (site / "cli.html").read_text()
+    assert all(f"mixwet {name.replace('_', '-')}" in page for name in SUBCOMMANDS)
+
+
 def test_methods_and_benchmark_pages(site):
     for tier in ("properties", "cap", "axisym", "mesh", "deviations"):
         assert (site / "methods" / f"{tier}.html").exists(), tier
