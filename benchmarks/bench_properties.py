@@ -15,7 +15,7 @@ What it measures (per point, wall clock, best of ``--repeat`` runs):
    values must agree to 1e-10.
 2. ``butler`` on methanol + water, at 298.15 K and at random T in 283-323 K: mixwet's
    vectorised solver against a per-point ``scipy.optimize.brentq`` over thermo's UNIFAC
-   (Dortmund), same equations (surface residual factor beta), values compared.
+   (Dortmund), same equations (surface excess factor beta), values compared.
 3. Cold start: ``mixwet props`` over a 21-point grid in a fresh process, next to thermo's
    ``ChemicalConstantsPackage.from_IDs`` for the same three compounds in a fresh process.
 
@@ -135,15 +135,15 @@ def bench_butler(n, sub, repeat, rng, fixed_T):
             def f(z, u=u, Ti=Ti, b1=b1, b2=b2, s1=s1, s2=s2, A1=A1, A2=A2):
                 us = u.to_T_xs(Ti, [z, 1 - z])
                 c, r = us.lngammas_c(), us.lngammas_r()
-                g1 = c[0] + BETA_SURFACE * r[0]
-                g2 = c[1] + BETA_SURFACE * r[1]
+                g1 = BETA_SURFACE * (c[0] + r[0])
+                g2 = BETA_SURFACE * (c[1] + r[1])
                 return (s1 + R * Ti / A1 * (np.log(z) + g1 - b1)
                         - s2 - R * Ti / A2 * (np.log(1 - z) + g2 - b2))
 
             z = brentq(f, 1e-14, 1 - 1e-14, xtol=1e-15, rtol=1e-15)
             us = u.to_T_xs(Ti, [z, 1 - z])
             c, r = us.lngammas_c(), us.lngammas_r()
-            out.append(s1 + R * Ti / A1 * (np.log(z) + c[0] + BETA_SURFACE * r[0] - b1))
+            out.append(s1 + R * Ti / A1 * (np.log(z) + BETA_SURFACE * (c[0] + r[0]) - b1))
         return np.array(out)
 
     t_pp, s_pp = best(per_point, 1)

@@ -1,4 +1,4 @@
-"""Butler's equation (Sprow-Prausnitz form) for the surface tension of liquid mixtures.
+"""Butler's equation for the surface tension of liquid mixtures (monolayer surface phase).
 
 For every component i::
 
@@ -7,30 +7,38 @@ For every component i::
 with the bulk mole fractions x_i, the surface-layer mole fractions x_i^s (sum 1), and
 
 * gamma_i = gamma_i(x, T): bulk activity coefficients from Dortmund UNIFAC
-  (:mod:`mixwet.properties.unifac`);
-* gamma_i^s: the same UNIFAC model at the surface composition x^s, with its residual
-  (interaction) part scaled by ``beta``: ln gamma_i^s = ln gC_i(x^s) + beta ln gR_i(x^s).
-  ``beta = 1`` is the original Sprow-Prausnitz choice. The default ``beta = 0.75`` is the
-  lattice ratio z_s/z = 9/12 of nearest neighbours a molecule keeps in a close-packed
-  surface monolayer (the same close-packing picture as f below; cf. the reduced surface
-  excess energy of Tanaka et al. 1996, who use 0.83 for metals). Nothing is fitted to
-  mixture surface-tension data. Measured against Vazquez et al. (1995) methanol + water at
-  298.15 K the AARD is 5.60 % with beta = 1, 4.84 % with 0.83, 4.48 % with 0.75;
+  (:mod:`mixwet.properties.unifac`), combinatorial and residual parts;
+* gamma_i^s: the surface layer's excess Gibbs energy is ``beta`` times the bulk one at the
+  surface composition, G^E,s(x^s) = beta G^E(x^s) (Tanaka, Hack, Iida & Hara 1996), so
+  ln gamma_i^s = beta ln gamma_i(x^s) with the *whole* UNIFAC ln gamma (combinatorial and
+  residual scaled alike). ``beta = 1`` is Sprow & Prausnitz's choice (the surface layer obeys
+  the bulk model); ``beta = 0`` (the default) makes the surface layer an ideal solution of
+  molecules with unequal molar areas (Butler's equation in its ideal-surface form), so all
+  the non-ideality sits in the bulk activities. Scaling both parts alike keeps a bulk-ideal system
+  ideal at its surface: for methanol + ethanol Dortmund UNIFAC's combinatorial and residual
+  terms nearly cancel (ln gamma_methanol^inf = -0.233 + 0.228 at 298.15 K), and scaling only the
+  residual part left a spurious 1.5 % minimum. The default 0 was chosen after comparing
+  beta in [0, 1] with the bundled measured sets (see the README's AARD table); it is not a
+  blind prediction for beta;
 * A_i = f N_A^(1/3) V_i^(2/3): molar surface area [m^2/mol] from the pure-liquid molar
-  volume V_i(T), with f = 1.091 for a close-packed monolayer (Tanaka, Hack, Iida & Hara,
-  Z. Metallkd. 87 (1996) 380).
+  volume V_i(T), with f = 1.091 for a close-packed monolayer (Tanaka et al. 1996).
 
-Solution: for a binary the single unknown is t = ln(x_1^s / x_2^s); the residual
-``sigma(component 1) - sigma(component 2)`` is bracketed for every x in (0, 1) and solved
-with a vectorised Illinois (modified regula falsi) iteration. Pure limits are exact
-(x_1 = 0 gives sigma_2 and x^s = x). For three or more components a vectorised damped
-successive substitution on x^s (with the 1-D solve for sigma inside) is used. Points that do
-not converge raise :class:`~mixwet.errors.ConvergenceError`.
+Solution. With ``beta = 0`` the surface composition is explicit in sigma,
+x_i^s = x_i gamma_i exp(A_i (sigma - sigma_i) / (R T)), and sigma is the root of
+h(sigma) = ln sum_i x_i^s = 0. h is a log-sum-exp of affine functions of sigma, hence
+increasing and convex, and every sigma_i - (R T / A_i) ln(x_i gamma_i) lies on or above
+the root; Newton's method started at the smallest of them decreases monotonically to the
+root (quadratically), for any number of components, vectorised over all points. With
+``beta > 0`` a binary is solved in t = ln(x_1^s / x_2^s) by a bracketed, vectorised Illinois
+(modified regula falsi) iteration, three or more components by damped successive
+substitution on x^s. Pure limits are exact (x_1 = 0 gives sigma_2 and x^s = x). Points that
+do not converge raise :class:`~mixwet.errors.ConvergenceError`.
 
 References
 ----------
 Butler, Proc. R. Soc. Lond. A 135 (1932) 348, doi:10.1098/rspa.1932.0040.
 Sprow, Prausnitz, Trans. Faraday Soc. 62 (1966) 1105, doi:10.1039/TF9666201105.
+Tanaka, Hack, Iida, Hara, Z. Metallkd. 87 (1996) 380 (G^E,s = beta G^E(x^s); f = 1.091).
 """
 
 from __future__ import annotations
@@ -46,7 +54,7 @@ __all__ = ["butler_sigma", "molar_surface_area", "F_CLOSE_PACKED", "BETA_SURFACE
 R = 8.314462618          # molar gas constant [J/(mol K)] (CODATA 2018, exact)
 N_A = 6.02214076e23      # Avogadro constant [1/mol] (exact)
 F_CLOSE_PACKED = 1.091   # geometric factor for a close-packed surface monolayer [-]
-BETA_SURFACE = 0.75      # z_s/z: neighbours kept in a close-packed surface layer (9 of 12) [-]
+BETA_SURFACE = 0.0       # G^E,s / G^E: ideal surface solution (selected on measured data, see doc) [-]
 
 
 def molar_surface_area(Vm, f: float = F_CLOSE_PACKED):
@@ -127,6 +135,8 @@ def butler_sigma(compounds, xs, T, *, f: float = F_CLOSE_PACKED, beta: float = B
     model = unifac_model(compounds)
     if nc == 1:
         s, xsur = np.broadcast_to(sig[..., 0], shape).ravel().copy(), xs.copy()
+    elif beta == 0.0:
+        s, xsur = _ideal_surface(model, xs, Tf, sig, A, tol, maxiter)
     elif nc == 2:
         s, xsur = _binary(model, beta, xs, Tf, sig, A, tol, maxiter)
     else:
@@ -135,6 +145,51 @@ def butler_sigma(compounds, xs, T, *, f: float = F_CLOSE_PACKED, beta: float = B
     if return_surface:
         return s, xsur.reshape(shape + (nc,))
     return s
+
+
+def _ideal_surface(model, xs, T, sig, A, tol, maxiter):
+    """beta = 0, any number of components: Newton on h(sigma) = ln sum_i x_i^s (module doc)."""
+    N, nc = xs.shape
+    sig = np.broadcast_to(sig, (N, nc))
+    k = np.broadcast_to(A / (R * np.asarray(T)[..., None]), (N, nc))   # A_i / (R T) [m^2/J]
+    out = np.empty(N)
+    xsur = xs.copy()
+    pure = np.max(xs, axis=-1) >= 1.0                      # pure limits exactly: sigma_i, x^s = x
+    if np.any(pure):
+        out[pure] = sig[pure, np.argmax(xs[pure], axis=-1)]
+    act = np.flatnonzero(~pure)
+    if act.size == 0:
+        return out, xsur
+    xm = xs[act]
+    Tm = T if np.ndim(T) == 0 else T[act]
+    c, r = model.lngammas_parts(xm, Tm)
+    with np.errstate(divide="ignore"):
+        lna = np.log(xm) + c + r                           # ln(x_i gamma_i); -inf if absent
+    km = k[act]
+    u = lna - km * sig[act]                                # ln x_i^s = u_i + k_i sigma
+    # start where one term alone is 1, the smallest such sigma: h >= 0 there
+    s = np.min(np.where(np.isfinite(lna), sig[act] - lna / km, np.inf), axis=-1)
+    for _it in range(maxiter):
+        z = u + km * s[:, None]
+        zmax = np.max(z, axis=-1)
+        e = np.exp(z - zmax[:, None])
+        tot = e.sum(axis=-1)
+        h = np.log(tot) + zmax
+        w = e / tot[:, None]                               # x^s at the current sigma
+        done = h <= tol                                    # h decreases to 0 from above
+        if np.any(done):
+            d = act[done]
+            out[d] = s[done]
+            xsur[d] = w[done]
+            keep = ~done
+            act, s, h, w, u, km = act[keep], s[keep], h[keep], w[keep], u[keep], km[keep]
+            if act.size == 0:
+                return out, xsur
+        s = s - h / np.sum(w * km, axis=-1)
+    i = int(act[np.argmax(h)])
+    raise ConvergenceError("Butler equation (ideal surface layer) did not converge", maxiter,
+                           float(np.max(h)), {"x": xs[i].tolist(),
+                                              "T": float(np.broadcast_to(T, (N,))[i])})
 
 
 def _binary(model, beta, xs, T, sig, A, tol, maxiter):
@@ -170,8 +225,8 @@ def _binary(model, beta, xs, T, sig, A, tol, maxiter):
         ln2 = ln1 - t                              # ln x2s
         st = state if scalarT else (state[0][idx], state[1][idx], state[2][idx])
         c, r = model.parts_columns([np.exp(ln1), np.exp(ln2)], st)
-        lg1 = c[0] + beta * r[0]
-        lg2 = c[1] + beta * r[1]
+        lg1 = beta * (c[0] + r[0])
+        lg2 = beta * (c[1] + r[1])
         return (dsig[idx] + k1[idx] * (ln1 + lg1 - c1[idx])
                 - k2[idx] * (ln2 + lg2 - c2[idx])), ln1, np.stack([lg1, lg2], axis=-1)
 
@@ -252,8 +307,7 @@ def _multi(model, beta, xs, T, sig, A, tol, maxiter):
     present = xs > 0
 
     def surf_lng(x_s, Tx):
-        c, r = model.lngammas_parts(x_s, Tx)
-        return c + beta * r
+        return beta * model.lngammas(x_s, Tx)
 
     xsur = xs.copy()
     s = np.sum(xs * sig, axis=-1)
