@@ -14,6 +14,12 @@ exact and only the mixing is fitted), with coefficients linear in T around ``T_r
       sigma = x_1 sigma_1 + x_2 sigma_2 + x_1 x_2 sum_k (A_k + B_k (T - T_ref)) (x_1 - x_2)^k
 
 Least squares on relative residuals (scipy), so the reported AARD is what is minimised.
+For Connors-Wright, a(T) <= ``A_MAX`` = 0.99 is imposed at both ends of the usable range (the
+measured range +/- ``T_margin``; a is linear in T, so everywhere in it): with a > 1 the term
+1 / (1 - a x_2) has a pole inside 0 < x_2 < 1, and as a -> 1 the pure-2 limit is lost
+(sigma -> sigma_2 - b (sigma_2 - sigma_1) as x_1 -> 0). 0.99 keeps the pole beyond
+x_2 = 1.0101. Nearly flat data (methanol + ethanol, whose pure sigmas differ by 1 %) drive
+the unconstrained fit into a pole inside the usable range (at 315 K for Konobeev's set).
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ from ..errors import ConvergenceError, InputError
 __all__ = ["SigmaFit", "fit_sigma", "bundled_fit", "FORMS"]
 
 FORMS = ("connors-wright", "redlich-kister")
+A_MAX = 0.99   # upper bound on the Connors-Wright a(T) over the usable range [-] (module doc)
 
 
 @dataclass(frozen=True)
@@ -161,30 +168,44 @@ def fit_sigma(system, x1, T, sigma, *, form: str = "connors-wright", n_terms: in
     s2 = get_compound(names[1]).sigma(T, extrapolate=True)
     dT = T - T_ref
     p0 = np.zeros(npar)
+    to_coef, bounds = (lambda q: q), (-np.inf, np.inf)
     if form == "connors-wright":
-        p0[0], p0[2] = 0.5, 0.5
-    res = least_squares(lambda p: _evaluate(form, p, x1, dT, s1, s2) / sigma - 1.0, p0,
-                        x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=20000)
+        # fitted as (a at the low end, a at the high end of the usable range, b0, b1), a <= A_MAX
+        margin = SigmaFit.__dataclass_fields__["T_margin"].default
+        d_lo, d_hi = T.min() - margin - T_ref, T.max() + margin - T_ref
+
+        def to_coef(q):
+            a1 = (q[1] - q[0]) / (d_hi - d_lo)
+            return np.array([q[0] - a1 * d_lo, a1, q[2], q[3]])
+
+        p0[:] = 0.5, 0.5, 0.5, 0.0
+        bounds = ([-np.inf, -np.inf, -np.inf, -np.inf], [A_MAX, A_MAX, np.inf, np.inf])
+    res = least_squares(lambda q: _evaluate(form, to_coef(q), x1, dT, s1, s2) / sigma - 1.0, p0,
+                        bounds=bounds, x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14,
+                        max_nfev=20000)
     if not res.success:
         raise ConvergenceError(f"fit of the {form} correlation failed: {res.message}",
                                int(res.nfev), float(np.max(np.abs(res.fun))), {"p": res.x.tolist()})
     aard = float(np.mean(np.abs(res.fun)) * 100.0)
-    coeffs = dict(zip(_names(form, npar // 2), (float(v) for v in res.x), strict=True))
+    coeffs = dict(zip(_names(form, npar // 2), (float(v) for v in to_coef(res.x)), strict=True))
     return SigmaFit(system=names, form=form, coefficients=coeffs, T_ref=T_ref,
                     T_range=(float(T.min()), float(T.max())), aard_percent=aard,
                     n_points=int(x1.size), source=source)
 
 
 # bundled measured sets per system (name for mixwet.io.measured.load_measured)
-BUNDLED = {("methanol", "water"): "vazquez1995-methanol-water"}
+BUNDLED = {("methanol", "water"): "vazquez1995-methanol-water",
+           ("ethanol", "water"): "vazquez1995-ethanol-water",
+           ("methanol", "ethanol"): "konobeev1970-methanol-ethanol"}
 
 
 @functools.cache
 def bundled_fit(system, form: str = "connors-wright") -> SigmaFit:
     """The fit to the bundled measured data set of ``system`` (cached).
 
-    Only methanol + water has a bundled data set (Vazquez et al. 1995); for other systems load
-    your own data (:func:`mixwet.load_measured`) and call :func:`fit_sigma`.
+    Bundled: methanol + water and ethanol + water (Vazquez et al. 1995), methanol + ethanol
+    (Konobeev & Lyapin 1970); for other systems load your own data
+    (:func:`mixwet.load_measured`) and call :func:`fit_sigma`.
     """
     from .composition import parse_system
 

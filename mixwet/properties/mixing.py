@@ -135,7 +135,7 @@ def mixture_sigma(system, x, T, model: str = "ideal", basis: str = "mole", *, fi
         Composition basis of ``x``: ``"mole"``, ``"mass"``, ``"volume"`` or a percent form.
     fit : SigmaFit, optional
         For ``model="fit"``: the fitted correlation to use; default the fit to the bundled
-        measured data of the system (only methanol + water has one).
+        measured data of the system (methanol + water, ethanol + water, methanol + ethanol).
     extrapolate : bool
         Allow temperatures outside the pure-component correlations' ranges.
     return_surface : bool

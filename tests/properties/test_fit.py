@@ -51,9 +51,9 @@ def test_reversed_system_uses_same_fit():
 
 
 def test_no_bundled_data_is_a_clear_error():
-    # no published methanol + ethanol mixture sigma table was found (reference-data README)
+    # acetone + water: no measured set bundled (data/measured/)
     with pytest.raises(InputError, match="bundled measured data"):
-        mixture_sigma("methanol-ethanol", 0.3, 298.15, model="fit")
+        mixture_sigma("acetone-water", 0.3, 298.15, model="fit")
 
 
 def test_too_few_points():
