@@ -91,8 +91,9 @@ def butler_sigma(compounds, xs, T, *, f: float = F_CLOSE_PACKED, beta: float = B
     f : float
         Geometric factor in the molar surface area [-].
     beta : float
-        Scale of the residual part of the surface-layer activity coefficients [-]
-        (1 = Sprow-Prausnitz), 0 <= beta <= 1.
+        Surface-layer excess Gibbs energy over the bulk one at the same composition [-]:
+        ln gamma_i^s = beta ln gamma_i(x^s); 0 (default) = ideal surface layer, 1 =
+        Sprow-Prausnitz; 0 <= beta <= 1.
     tol : float
         Convergence tolerance on the residual, relative to RT/A [-].
     maxiter : int
