@@ -41,7 +41,10 @@ BUTLER_VARIANTS = [("β = 0 (default), f = 1.091", 0.0, 1.091),
                    ("β = 0.5, f = 1.091", 0.5, 1.091),
                    ("β = 0.75, f = 1.091", 0.75, 1.091),
                    ("β = 1 (Sprow–Prausnitz), f = 1.091", 1.0, 1.091),
-                   ("β = 0, f = 1 (cube-face area)", 0.0, 1.0)]
+                   ("β = 0, f = 1 (cube-face area)", 0.0, 1.0),
+                   # the best max-AARD pair on a grid f = 0.85..1.05 (0.01), beta = 0..0.3 (0.025):
+                   # a two-parameter fit to these very data, shown for scale, not adopted
+                   ("β = 0.025, f = 0.91 (both fitted to these data, not adopted)", 0.025, 0.91)]
 
 
 @functools.cache
@@ -164,6 +167,18 @@ def test_butler_beats_the_other_predictive_rules_everywhere():
     for label, _key, _n, a in model_table():
         if "water" in label:
             assert a["butler"] < min(a["ideal"], a["wsd"], a["diguilio-teja"]) / 3
+
+
+def test_readme_states_the_remaining_s_shaped_error():
+    # README: the default Butler is too low below x = 0.1 and too high at x = 0.3-0.7 on both
+    # aqueous sets; worst signed deviations as printed there (2 decimals)
+    text = README.read_text(encoding="utf-8")
+    for system, name, _ in SETS[:2]:
+        x, T, s, _ = measured(name)
+        e = 100.0 * (mixture_sigma(system, x, T, model="butler") / s - 1.0)
+        lo, mid = e[(x > 0) & (x < 0.1)], e[(x > 0.3) & (x < 0.7)]
+        assert lo.max() < 0.0 and mid.min() > 0.0              # the S shape, on every point
+        assert f"−{-lo.min():.2f} %" in text and f"+{mid.max():.2f} %" in text
 
 
 @pytest.mark.parametrize("system,name,label", SETS)
