@@ -9,7 +9,8 @@
   ``chemicals.interface.Diguilio_Teja`` (pure sigma at the normal boiling points, mole-fraction
   averaged Tb and Tc). A corresponding-states estimate: its pure-component limits are not
   the pure correlations (e.g. +10 % for water at 298 K), exactly as in chemicals.
-* ``"butler"``: Butler's equation with Dortmund UNIFAC (:mod:`mixwet.properties.butler`).
+* ``"butler"``: Butler's equation with Dortmund-UNIFAC bulk activities and, by default, an
+  ideal surface monolayer (:mod:`mixwet.properties.butler`).
 * ``"fit"``: a correlation fitted to measured data (:mod:`mixwet.properties.fit`).
 
 References
