@@ -17,7 +17,8 @@ with the bulk mole fractions x_i, the surface-layer mole fractions x_i^s (sum 1)
   the non-ideality sits in the bulk activities. Scaling both parts alike keeps a bulk-ideal system
   ideal at its surface: for methanol + ethanol Dortmund UNIFAC's combinatorial and residual
   terms nearly cancel (ln gamma_methanol^inf = -0.233 + 0.228 at 298.15 K), and scaling only the
-  residual part left a spurious 1.5 % minimum. The default 0 was chosen after comparing
+  residual part left a spurious minimum 1.6-1.9 % below the ideal line (at x = 0.5,
+  293.15 and 313.15 K). The default 0 was chosen after comparing
   beta in [0, 1] with the bundled measured sets (see the README's AARD table); it is not a
   blind prediction for beta;
 * A_i = f N_A^(1/3) V_i^(2/3): molar surface area [m^2/mol] from the pure-liquid molar
