@@ -72,8 +72,9 @@ def test_wheel_in_fresh_venv_runs_readme_main_job(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     t_install = time.perf_counter() - t0 - t_build
     assert (venv / "bin" / "mixwet").exists()  # installed into the venv, not elsewhere
-    r = sh("python -c 'import mixwet; print(mixwet.__file__)'")
-    assert r.stdout.startswith(str(venv)), r.stdout + r.stderr
+    r = sh("python -c 'import mixwet; from mixwet._paths import data_dir; print(mixwet.__file__); print(data_dir())'")
+    # the package and its data both come from the venv (the data as package data, mixwet/_data)
+    assert [ln.startswith(str(venv)) for ln in r.stdout.split()] == [True, True], r.stdout + r.stderr
 
     # the README's main job: its first line, past the install step
     install, main_job = _readme_commands()[0].split("&&", 1)
