@@ -12,8 +12,9 @@ HELP = "ideal-vs-measured drop diameters over a composition sweep: table, figure
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "deviations", help=HELP, description=HELP + ". Without --measured it uses the bundled "
-        "measured set of the system if there is one (methanol-water: Vazquez et al. 1995 surface "
-        "tensions), otherwise the non-ideal model (--model).")
+        "measured set of the system if there is one at --T (methanol-water, ethanol-water: "
+        "Vazquez et al. 1995; methanol-ethanol: Konobeev & Lyapin 1970 at 293.15 and 313.15 K), "
+        "otherwise the non-ideal model (--model).")
     p.add_argument("--system", default="methanol-water",
                    help="binary mixture, first-named component is the concentration "
                         "(default methanol-water; e.g. methanol-ethanol)")
@@ -34,6 +35,9 @@ def add_parser(subparsers):
     p.add_argument("--ideal-model", default="ideal", help="reference model (default ideal: Raoult line)")
     p.add_argument("--eos", default="neumann", help="gamma_sl equation of state (default neumann)")
     p.add_argument("--ideal-eos", default="ideal", help="gamma_sl rule of the ideal side (default ideal line)")
+    p.add_argument("--footprint", default="consistent", choices=["consistent", "cap"],
+                   help="measured diameters -> contact angles with the run's gravity (default), "
+                        "or through the zero-gravity cap as the seed did (then simulated with gravity)")
     p.add_argument("--gravity", default="9.80665", help="[m/s^2]; 0 for the seed's zero-gravity drops")
     p.add_argument("--normalise", default="first",
                    help="first (default: by the diameter at the lowest composition), max, mean, "
@@ -85,16 +89,11 @@ def parse_percent_list(text: str):
 
 def run(args) -> int:
     from .._validate import in_range, output_path
-    from ..analysis.deviations import bundled_measured_for, run_deviations
+    from ..analysis.deviations import run_deviations
     from ..analysis.summary import summarize
     from ..units import parse_quantity, parse_volume
 
     t0 = time.perf_counter()
-    measured = args.measured
-    if measured is None:
-        measured = bundled_measured_for(args.system)
-    elif measured.lower() == "none":
-        measured = None
     # every numeric option is parsed here and named as the user wrote it; ranges the library
     # checks too, but before any drop is solved and with the option's name in the message
     T = parse_quantity(args.T, "--T", kind="temperature")
@@ -114,7 +113,12 @@ def run(args) -> int:
     else:
         in_range("--normalise", normalise, 0.0, None, lo_open=True, unit="m")
     conc = parse_percent_list(args.concentrations) if args.concentrations else None
-    out = output_path("--out", args.out, folder=True)
+    out = writable_folder("--out", output_path("--out", args.out, folder=True))
+    measured = args.measured
+    if measured is None:
+        measured = _bundled_at(args.system, T)
+    elif measured.lower() == "none":
+        measured = None
     if not args.no_figures:
         from ..io.render import check_image_format
 
@@ -128,7 +132,8 @@ def run(args) -> int:
         run_ = run_deviations(
             args.system, conc, T, args.substrate, volume, measured,
             surface=args.surface, basis=args.basis, models=(args.ideal_model, args.model),
-            eos=args.eos, ideal_eos=args.ideal_eos, method=args.method, tol=args.tol,
+            eos=args.eos, ideal_eos=args.ideal_eos, footprint=args.footprint,
+            method=args.method, tol=args.tol,
             gravity=gravity, normalise=normalise, k=args.k, scheduler=args.scheduler,
             workers=args.workers, progress=not args.quiet)
     seen = []
@@ -137,7 +142,6 @@ def run(args) -> int:
         if msg not in seen:
             seen.append(msg)
             print(f"warning: {msg}", file=sys.stderr)
-    out.mkdir(parents=True, exist_ok=True)
     tab = run_.table
     written = [out / "deviations.csv", out / "deviations.parquet"]
     tab.to_csv(written[0], index=False)
@@ -159,3 +163,40 @@ def run(args) -> int:
     sys.stdout.flush()
     return 0 if run_.meta["n_unconverged"] == 0 else 1
 
+
+
+def writable_folder(name: str, out):
+    """Create ``out`` and check a file can be written in it, before anything is solved; an
+    InputError naming the option otherwise."""
+    import tempfile
+
+    from ..errors import InputError
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=out, prefix=".mixwet-write-check-"):
+            pass
+    except OSError as e:
+        raise InputError(name, str(out), "a folder that can be created and written",
+                         e.strerror or str(e)) from None
+    return out
+
+
+def _bundled_at(system: str, T: float):
+    """The bundled measured set of ``system`` if it has rows at ``T`` (within 0.05 K); else
+    None, with a note on stderr naming the set's temperatures."""
+    import numpy as np
+
+    from ..analysis.deviations import bundled_measured_for
+    from ..io.measured import load_measured
+
+    name = bundled_measured_for(system)
+    if name is None:
+        return None
+    temps = np.unique(np.round(load_measured(name)["T_K"].to_numpy(dtype=float), 2))
+    if np.any(np.abs(temps - T) <= 0.05):
+        return name
+    print(f"note: the bundled set {name} has no data at {T:g} K (it has "
+          f"{', '.join(f'{v:g}' for v in temps)} K); using the model (--model). Pass --T "
+          f"{temps[0]:g} to use it.", file=sys.stderr)
+    return None

@@ -154,12 +154,12 @@ def test_no_flags_invented_on_a_smooth_measured_set(zero_g):
     t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0, normalise="none")
     assert not t["flag"].any()
     assert "flagged concentrations: none" in summarize(t)
-    # under the default normalisation (each series by its first value) a uniform scale factor,
-    # e.g. pores smaller than drops, cancels: the measured deviation is zero
+    # default normalisation: each series by its own first value
     meas = synthetic_measured(zero_g, np.full(len(zero_g.table), 1.05))
     t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0)
-    np.testing.assert_allclose(t["deviation_measured"], 0.0, atol=1e-15)
     Dn_m = t["diameter_measured_m"] / t["diameter_measured_m"].iloc[0]
+    Dn_i = t["diameter_ideal_m"] / t["diameter_ideal_m"].iloc[0]
+    np.testing.assert_allclose(t["deviation_measured"], Dn_m - Dn_i, atol=1e-15)
     np.testing.assert_allclose(t["difference"], t["diameter_norm_sim"] - Dn_m, atol=1e-15)
 
 
@@ -179,7 +179,11 @@ def test_default_grid_is_the_seeds():
 
 def test_bundled_lookup():
     assert bundled_measured_for("methanol-water") == "vazquez1995-methanol-water"
-    assert bundled_measured_for("methanol-ethanol") is None
+    # Konobeev & Lyapin 1970 (data/measured/konobeev1970-methanol-ethanol.csv), either order
+    assert bundled_measured_for("methanol-ethanol") == "konobeev1970-methanol-ethanol"
+    assert bundled_measured_for("ethanol-methanol") == "konobeev1970-methanol-ethanol"
+    assert bundled_measured_for("ethanol-water") == "vazquez1995-ethanol-water"
+    assert bundled_measured_for("ethanol-methanol-water") is None
 
 
 @pytest.mark.parametrize("kw,param", [
@@ -327,10 +331,10 @@ def test_contact_angle_uncertainty_propagates():
 def test_reversed_system_order_uses_the_same_measurements():
     # Vazquez 1995 is tabulated as methanol(1)+water(2); asking for water-methanol must find the
     # same set and convert the compositions (x_water = 1 - x_methanol in mole fraction).
-    from mixwet.analysis.deviations import _measured_at, bundled_measured_for
+    from mixwet.analysis.deviation_inputs import measured_at
 
     assert bundled_measured_for("water-methanol") == "vazquez1995-methanol-water"
-    fwd = _measured_at("vazquez1995-methanol-water", "methanol-water", 298.15, "mole")
-    rev = _measured_at("vazquez1995-methanol-water", "water-methanol", 298.15, "mole")
+    fwd = measured_at("vazquez1995-methanol-water", "methanol-water", 298.15, "mole")
+    rev = measured_at("vazquez1995-methanol-water", "water-methanol", 298.15, "mole")
     assert np.allclose(rev["x1"].to_numpy(), 1.0 - fwd["x1"].to_numpy()[::-1], rtol=0, atol=1e-12)
     assert np.array_equal(rev["sigma_N_per_m"].to_numpy(), fwd["sigma_N_per_m"].to_numpy()[::-1])

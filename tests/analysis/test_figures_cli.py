@@ -75,8 +75,11 @@ def test_cli_model_only_and_errors(tmp_path, capsys):
     rc = main(["deviations", "--concentrations", "a,b", "--out", str(tmp_path)])
     err = capsys.readouterr().err
     assert rc == 2 and err.startswith("error: --concentrations") and "Traceback" not in err
-    rc = main(["deviations", "--T", "400", "--out", str(tmp_path)])
-    assert rc == 2
+    # a temperature the named measured set does not have is an error naming --T's valid values
+    rc = main(["deviations", "--T", "400", "--measured", "vazquez1995-methanol-water",
+               "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "T = 400" in err and "298.15" in err
 
 
 def test_summary_says_when_everything_spreads():
