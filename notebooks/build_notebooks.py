@@ -103,61 +103,98 @@ pattern itself keeps its shape."""),
 
 METHANOL_ETHANOL = [
     ("md", """\
-# The seed's system: methanol in ethanol, smooth surfaces
+# The seed's system: methanol in ethanol on smooth polycarbonate, from measured data
 
-The seed studies "% methanol in ethanol" without stating the basis; here it is the methanol
-**mole** fraction (the basis of the group's related spectroscopy paper; pass `basis="mass"` or
-`"volume"` to change it). The default grid is the seed's: 0-100 % in steps of 10 plus 12, 14, 16,
-18, 19, 20, 21, 22, 24, 26, 28 %.
+The seed (Nilavarasi & Madhurima) measures pore diameters left by drops of methanol + ethanol on
+polycarbonate, simulates the drops, and compares both with its **ideal case**: gamma_lv on the
+mole-fraction line of the pure liquids' gamma_lv and gamma_sl on the mole-fraction line of the
+pure liquids' gamma_sl. It reports sign changes of the deviation from ideal at 21 % and 40 %
+methanol. This notebook runs that workflow with `mixwet.run_deviations`:
 
-**No published table of methanol + ethanol mixture surface tensions was found** (see
-`data/README.md`), so mixwet bundles no measured set for this system and cannot reproduce the
-seed's sign changes at 21 % and 40 %: the non-ideal side below is Butler's equation with UNIFAC
-activities, a prediction, not a measurement. This notebook shows what that prediction gives and
-how your own measurements enter."""),
-    ("code", SETUP),
+* the ideal line's pure ends come from the measured set (measured gamma_sl, else Young with a
+  measured angle, else the footprint inverse of the measured pure-liquid diameter);
+* the simulated side takes, per composition, the measurement closest to the wetting (the same
+  order); compositions are methanol **mole** fractions on the seed's grid; 9 uL drops with
+  gravity (Bo ~ 1.5).
+
+No measured pore diameters of methanol + ethanol are available to mixwet, so the first part uses
+a **SYNTHETIC** measured set made below from stated assumptions. The last part uses the real,
+bundled methanol + ethanol surface tensions of Konobeev & Lyapin (1970)."""),
+    ("code", SETUP + "\nimport numpy as np\nimport pandas as pd\n\nfrom mixwet.analysis.grids import seed_grid"),
     ("md", """\
-## On polycarbonate both alcohols spread
-With gamma_sv of polycarbonate from the catalogue (34 mN/m, derived from its 82 degree water
-angle through Neumann's equation of state) and alcohol tensions near 22 mN/m, the spreading
-coefficient is positive at every composition: the equation of state predicts complete wetting,
-so there is no finite drop to compare. The summary lists every point with the reason."""),
-    ("code", 'pc = mixwet.run_deviations("methanol-ethanol", T=298.15, substrate="polycarbonate")\n'
-             'print(summarize(pc.table))'),
+## A SYNTHETIC measured set (made here, not data)
+Assumptions, stated: pure-ethanol footprint 6.0 mm and pure-methanol footprint 6.6 mm (9 uL,
+25 C); the mixtures' footprints are the ideal case's diameters times 1.01, except at 21 % and 40 %
+where they are times 0.99 (a planted sign change of the deviation); standard uncertainty 0.02 mm;
+`diameter_kind` pore. First the ideal diameters, from the two pure-liquid footprints alone:"""),
+    ("code", 'x = seed_grid("smooth") / 100\n'
+             'pure_ends = pd.DataFrame({"x1_mole": x, "T_K": 298.15,\n'
+             '                          "diameter_m": np.where(x == 0, 6.0e-3, np.where(x == 1, 6.6e-3, np.nan)),\n'
+             '                          "source": "SYNTHETIC pure-liquid footprints"})\n'
+             'ideal = mixwet.run_deviations("methanol-ethanol", measured=pure_ends).table\n'
+             'ideal[["percent", "gamma_sl_ideal_source", "contact_angle_ideal_deg", "diameter_ideal_m"]].head(3)'),
+    ("code", 'planted = np.where(np.isin(np.round(100 * x), [21, 40]), -1.0, 1.0)\n'
+             'planted[[0, -1]] = 0.0\n'
+             'synthetic = pd.DataFrame({"x1_mole": x, "T_K": 298.15,\n'
+             '                          "diameter_m": ideal["diameter_ideal_m"] * (1 + 0.01 * planted),\n'
+             '                          "diameter_m_uncertainty": 2e-5, "diameter_kind": "pore",\n'
+             '                          "source": "SYNTHETIC seed-like set (sign changes planted at 21 and 40 %)"})\n'
+             'synthetic.head(3)'),
     ("md", """\
-## On a low-energy substrate (PTFE) the drops are finite
-PTFE (gamma_sv 17.5 mN/m in the catalogue, derived from its water angle) gives finite angles
-(about 37-39 degrees), so the ideal-vs-Butler analysis can be shown. Methanol + ethanol is close
-to ideal in the bulk, so the predicted deviations are small (below 2 % in diameter) and smooth: the flagger finds no anomaly, as it should when nothing
-anomalous is in the input."""),
-    ("code", 'run = mixwet.run_deviations("methanol-ethanol", T=298.15, substrate="ptfe")\n'
+## The seed's workflow on the SYNTHETIC set
+Each measured footprint becomes a contact angle and gamma_sl (the solver's inverse, with
+gravity); the simulated drops are built from them, and the ideal line from the two pure ones.
+Exactly the planted compositions, 21 % and 40 %, are flagged. The simulated drops have the
+measured diameters **by construction** (they were made from them): their difference is zero up
+to the solver tolerance, which the summary says instead of calling it agreement."""),
+    ("code", 'run = mixwet.run_deviations("methanol-ethanol", measured=synthetic)\n'
              'print(summarize(run.table))'),
-    ("code", "figures.fig_gamma_lv(run);"),
-    ("code", "figures.fig_gamma_sl(run);"),
-    ("code", 'figures.fig_drop_profiles(run, percents=[12, 14, 16, 18, 19, 20, 21, 22, 24, 26, 28]);'),
     ("code", "figures.fig_normalised_diameter(run);"),
     ("code", "figures.fig_deviation(run);"),
-    ("code", "figures.fig_energy_area(run);"),
+    ("md", """\
+## Noise only: nothing is flagged
+The same SYNTHETIC construction without planted changes: the ideal diameters plus Gaussian noise
+of the stated 0.02 mm uncertainty (seeded). Neither the sign test nor the smooth-fit k-sigma test
+flags anything."""),
+    ("code", 'rng = np.random.default_rng(1)\n'
+             'noise_only = synthetic.assign(diameter_m=ideal["diameter_ideal_m"]\n'
+             '                             + np.r_[0, rng.normal(0, 2e-5, x.size - 2), 0],\n'
+             '                             source="SYNTHETIC noise-only set")\n'
+             'quiet = mixwet.run_deviations("methanol-ethanol", measured=noise_only)\n'
+             'print(summarize(quiet.table))'),
+    ("md", """\
+## The seed's own route: zero-gravity footprints, drops with gravity
+The seed read its footprints as zero-gravity spherical caps and neglected gravity. With
+`footprint="cap"` the footprints are read that way and the drops simulated with gravity: the
+simulated - measured difference is then the cost of neglecting gravity (`gravity_cost_rel`), about
+5 % of the diameter for these 9 uL drops (Bo ~ 1.5)."""),
+    ("code", 'seed_route = mixwet.run_deviations("methanol-ethanol", measured=synthetic, footprint="cap")\n'
+             'seed_route.table[["percent", "bond_number_sim", "contact_angle_footprint_deg",\n'
+             '                  "difference_rel", "gravity_cost_rel", "flag"]].iloc[[0, 8, 14, 20]]'),
+    ("md", """\
+## The real methanol + ethanol surface tensions (Konobeev & Lyapin 1970)
+Bundled as `konobeev1970-methanol-ethanol` (293.15 and 313.15 K, standard uncertainty 0.3 mN/m,
+via NIST mds2-2962). **The table is flat within its uncertainty**: every measured value lies
+within 0.3 mN/m of the line between the pure liquids. So gamma_lv alone cannot produce the
+seed's sign changes at 21 % and 40 %: they must come from measured wetting data (angles,
+gamma_sl or diameters). On polycarbonate the equation of state gives complete wetting for these
+tensions at every composition (no finite drop), so the drops below are on PTFE, where the angles
+are finite; the bundled uncertainty drives the smooth-fit k-sigma test."""),
+    ("code", 'kon = mixwet.run_deviations("methanol-ethanol", T=293.15, substrate="ptfe",\n'
+             '                            measured="konobeev1970-methanol-ethanol")\n'
+             'print(summarize(kon.table))'),
+    ("code", "figures.fig_gamma_lv(kon);"),
+    ("code", 'kon.table[["percent", "gamma_lv_ideal_N_per_m", "gamma_lv_sim_N_per_m",\n'
+             '           "gamma_lv_sim_uncertainty_N_per_m", "gamma_lv_excess_N_per_m", "deviation_sim", "flag"]]'),
     ("md", """\
 ## Your measurements
 A CSV with the composition and its basis, the temperature and any of surface tension, contact
-angle, gamma_sl or measured drop/pore diameter (with uncertainties when known) enters as
-`measured=`. The loader's documented format:"""),
+angle, gamma_sl or drop/pore diameter (with `_uncertainty` columns) enters as `measured=`, or
+on the command line
+`mixwet deviations --system methanol-ethanol --substrate polycarbonate --measured my.csv --out results/`
+(`--footprint cap` for the seed's zero-gravity reading). Give the pure liquids' rows (x1 = 0 and
+1): they are the ideal line's ends. The loader's format:"""),
     ("code", "import mixwet.io.measured\n\nprint(mixwet.io.measured.__doc__)"),
-    ("md", """\
-For example (a file you provide; not run here because mixwet has no such data):
-
-```python
-run = mixwet.run_deviations("methanol-ethanol", T=298.15, substrate="polycarbonate",
-                            measured="my_methanol_ethanol.csv")
-```
-or on the command line
-`mixwet deviations --system methanol-ethanol --substrate polycarbonate --measured my.csv --out results/`.
-With measured surface tensions the simulated side uses them; with contact angles gamma_sl comes
-from Young's equation; with measured diameters the inverse gives the contact angle and gamma_sl
-per concentration, and the simulated-minus-measured difference and its sign changes (the seed's
-21 % and 40 %) are flagged if present, with `k` standard deviations of the stated uncertainty
-for the smooth-fit test."""),
 ]
 
 EVAPORATION = [

@@ -419,8 +419,25 @@ def measured_at(measured, system, T, basis):
     ``basis``, sorted by composition; rows a data set flags as suspect are left out."""
     from ..io.measured import load_measured
 
-    df = load_measured(measured) if not hasattr(measured, "columns") else measured.copy()
+    if hasattr(measured, "columns"):
+        df = measured.copy()
+        _check_si_columns(df)
+    else:
+        df = load_measured(measured)
     return _normalise_measured(df, system, T, basis)
+
+
+def _check_si_columns(df):
+    """A DataFrame is taken as in :func:`mixwet.load_measured`'s output (SI names): a column in
+    another unit would otherwise be ignored, so it is an error."""
+    from ..io.measured import _QUANT
+
+    si = {v[0] for v in _QUANT.values()}
+    for c in df.columns:
+        base = c[: -len("_uncertainty")] if c.endswith("_uncertainty") else c
+        if base in _QUANT and base not in si:
+            raise InputError("measured", c, "SI column names in a DataFrame ("
+                             + ", ".join(sorted(si)) + "), or a CSV file for other units")
 
 
 def _normalise_measured(df, system, T, basis):

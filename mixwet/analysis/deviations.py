@@ -360,11 +360,19 @@ def _side_inputs(ctx, mv, o) -> _Sides:
     if fp.wanted:  # every footprint was listed on the first pass
         raise RuntimeError("footprint inverses requested after the batch")
     if mv.any_wetting:
-        for j, route in enumerate(ideal.end_routes):
-            if "nothing measured" in route:
-                warnings.warn(f"pure {ctx.names[j]}: no measured gamma_sl, contact angle or "
-                              f"diameter; the ideal line's end comes from the equation of state "
-                              f"({ctx.eos})", MixwetWarning, stacklevel=3)
+        missing = [ctx.names[j] for j, r in enumerate(ideal.end_routes) if "nothing measured" in r]
+        for name in missing:
+            warnings.warn(f"pure {name}: no measured gamma_sl, contact angle or diameter; the "
+                          f"ideal line's end comes from the equation of state ({ctx.eos})",
+                          MixwetWarning, stacklevel=3)
+        lost = ideal.spreads & ~sim.spreads & np.isfinite(sim.theta)
+        if missing and lost.any():  # the fallback gives no ideal drop where a measured one exists
+            raise InputError(
+                "measured", f"no wetting data of pure {' and '.join(missing)}",
+                "rows at x1 = 0 and 1 (the pure liquids, the ideal line's ends) with gamma_sl, "
+                "contact_angle or diameter",
+                f"the equation of state ({ctx.eos}) gives complete wetting there on "
+                f"{ctx.substrate.name}: no ideal drop at {int(lost.sum())} measured compositions")
     return _Sides(ideal, sim, sp, ip, fp)
 
 
@@ -726,8 +734,13 @@ def _flag_step(tab, series, o):
         scale = np.nanmax(np.abs(tab[f"diameter_norm_{'sim' if name != 'deviation_measured' else 'measured'}"]))
         f = flag_anomalies(x[ok], y[ok], None if u is None else u[ok], k=o["k"],
                            label=_LABELS[name], zero_tol=10.0 * o["tol"] * float(scale))
-        tests[name] = ("sign and smooth-fit" if f.outlier_test else
-                       "sign only (no uncertainty: smooth-fit k-sigma test not applied)")
+        if f.outlier_test:
+            tests[name] = "sign and smooth-fit"
+        elif u is None:
+            tests[name] = "sign only (no uncertainty: smooth-fit k-sigma test not applied)"
+        else:
+            tests[name] = (f"sign only ({int(ok.sum())} finite points: the smooth-fit k-sigma test "
+                           "needs at least 7)")
         for j, i in enumerate(np.flatnonzero(ok)):
             if f.flag[j]:
                 flag[i] = True

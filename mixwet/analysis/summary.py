@@ -32,9 +32,9 @@ def summarize(table, *, width: int = 100) -> str:
         f"V = {_volumes(t['volume_m3'])}, g = {float(t['gravity_m_per_s2'].iloc[0]):g} m/s^2",
         f"composition: {comp} in {basis} basis; {len(t)} points from {t['percent'].min():g} "
         f"to {t['percent'].max():g} %",
-        _wrap(f"ideal gamma_lv: {_first(t, 'gamma_lv_ideal_source')}", width),
-        _wrap(f"ideal gamma_sl: {_first(t, 'gamma_sl_ideal_source')}", width),
-        _wrap(f"simulated side: {_sources(t)}; gamma_sl by {_counts(t['gamma_sl_sim_source'])}", width),
+        *_fold(f"ideal gamma_lv: {_first(t, 'gamma_lv_ideal_source')}", width),
+        *_fold(f"ideal gamma_sl: {_first(t, 'gamma_sl_ideal_source')}", width),
+        *_fold(f"simulated side: {_sources(t)}; gamma_sl by {_counts(t['gamma_sl_sim_source'])}", width),
         f"tiers: ideal {_counts(t['tier_ideal'])}; simulated {_counts(t['tier_sim'])}; "
         f"tol {a.get('tol', 1e-6):g}; normalisation: by {a.get('normalise', 'first')}",
     ]
@@ -139,6 +139,17 @@ def _sources(t) -> str:
 def _counts(col) -> str:
     vc = col.astype(str).value_counts()
     return ", ".join(f"{k} x{v}" for k, v in vc.items())
+
+
+def _fold(s: str, width: int, lines: int = 2) -> list:
+    """``s`` on at most ``lines`` lines of ``width`` (continuations indented), the last cut."""
+    import textwrap
+
+    out = textwrap.wrap(s, width, subsequent_indent="    ")
+    if len(out) > lines:
+        out = out[:lines]
+        out[-1] = _wrap(out[-1] + " ...", width)
+    return out
 
 
 def _wrap(s: str, width: int) -> str:
