@@ -167,7 +167,10 @@ flags anything."""),
 The seed read its footprints as zero-gravity spherical caps and neglected gravity. With
 `footprint="cap"` the footprints are read that way and the drops simulated with gravity: the
 simulated - measured difference is then the cost of neglecting gravity (`gravity_cost_rel`), about
-5 % of the diameter for these 9 uL drops (Bo ~ 1.5)."""),
+5 % of the diameter for these 9 uL drops (Bo ~ 1.5). That cost grows from 4.7 % (pure ethanol) to
+5.4 % (pure methanol), so on this route the measured pure methanol lies 0.7 % below the ideal
+line's end simulated with gravity and 100 % is flagged too: an artefact of reading footprints
+without gravity, which is why the default (`footprint="consistent"`) reads them with it."""),
     ("code", 'seed_route = mixwet.run_deviations("methanol-ethanol", measured=synthetic, footprint="cap")\n'
              'seed_route.table[["percent", "bond_number_sim", "contact_angle_footprint_deg",\n'
              '                  "difference_rel", "gravity_cost_rel", "flag"]].iloc[[0, 8, 14, 20]]'),
@@ -179,7 +182,9 @@ within 0.3 mN/m of the line between the pure liquids. So gamma_lv alone cannot p
 seed's sign changes at 21 % and 40 %: they must come from measured wetting data (angles,
 gamma_sl or diameters). On polycarbonate the equation of state gives complete wetting for these
 tensions at every composition (no finite drop), so the drops below are on PTFE, where the angles
-are finite; the bundled uncertainty drives the smooth-fit k-sigma test."""),
+are finite; the bundled uncertainty drives the smooth-fit k-sigma test. The simulated deviations
+of about +-0.2 % follow the table's 0.1 mN/m rounding and lie inside the propagated uncertainty,
+so nothing is flagged."""),
     ("code", 'kon = mixwet.run_deviations("methanol-ethanol", T=293.15, substrate="ptfe",\n'
              '                            measured="konobeev1970-methanol-ethanol")\n'
              'print(summarize(kon.table))'),

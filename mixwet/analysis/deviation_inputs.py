@@ -84,6 +84,7 @@ class Context:
     sigma_pure: np.ndarray   # pure-compound correlation at T [N/m]
     density_pure: np.ndarray  # [kg/m^3]
     measured_label: str = "measured"
+    geometry: object = None  # the substrate geometry of the drop scenes
 
     @property
     def n(self) -> int:

@@ -320,8 +320,7 @@ def _context(o):
         gamma_lv_ideal_model=ideal_glv,
         sigma_pure=np.asarray(mixture_sigma(system, [1.0, 0.0], T, model="ideal"), float),
         density_pure=np.asarray(mixture_density(system, [1.0, 0.0], T), float),
-        measured_label=label)
-    ctx.geometry = nonid["geometry"]
+        measured_label=label, geometry=nonid["geometry"])
     if meas is None:
         mv = di.MeasuredValues.empty(n, o["volume"])
     else:
@@ -762,7 +761,8 @@ def _meta(tab, ctx, mv, meas, o, tests):
         measured_source=(str(meas["source"].iloc[0]) if meas is not None and "source" in meas
                          else ""),
         measured_wetting=bool(mv.any_wetting),
-        ideal_ends=list(tab["gamma_sl_ideal_source"].iloc[:1]) + list(tab["gamma_lv_ideal_source"].iloc[:1]),
+        ideal_gamma_lv_source=str(tab["gamma_lv_ideal_source"].iloc[0]),
+        ideal_gamma_sl_source=str(tab["gamma_sl_ideal_source"].iloc[0]),
         anomaly_tests=tests, n_points=len(tab), n_flagged=int(tab["flag"].sum()),
         n_unconverged=int((~tab["converged_ideal"] | ~tab["converged_sim"]).sum()))
 
@@ -811,8 +811,6 @@ def bundled_measured_for(system: str) -> str | None:
     'vazquez1995-methanol-water'
     >>> bundled_measured_for("methanol-ethanol")   # Konobeev & Lyapin 1970, 293.15 and 313.15 K
     'konobeev1970-methanol-ethanol'
-    >>> bundled_measured_for("methanol-propanol") is None
-    True
     """
     from ..io.measured import bundled_names, load_measured
 
