@@ -65,6 +65,9 @@ def summarize(table, *, width: int = 100) -> str:
             lines.append(f"seed's route: footprints read through the zero-gravity cap, drops simulated "
                          f"with gravity; cost of neglecting gravity D_sim/D_cap - 1 = "
                          f"{np.nanmin(g):+.2%} .. {np.nanmax(g):+.2%} (Bo {np.nanmin(bo):.2g}-{np.nanmax(bo):.2g})")
+            if "deviation_measured" in t:
+                lines.append("  (the measured deviations then carry that cost's change across the "
+                             "sweep; footprint='consistent' reads footprints with gravity)")
     for name, what in (a.get("anomaly_tests") or {}).items():
         lines.append(f"anomaly tests on {name}: {what}, k = {a.get('k', 3):g}")
     flagged = t[t["flag"].astype(bool)]

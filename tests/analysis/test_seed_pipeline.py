@@ -154,8 +154,8 @@ def test_cli_on_seed_like_pore_diameters(tmp_path, independent_ideal, with_sigma
     for side in ("ideal", "sim"):
         assert np.isfinite(t[f"diameter_{side}_m"]).all() and not t[f"spreads_{side}"].any()
     # the seed's ideal case against the independent Young-Laplace solve (done means: 0.3 %;
-    # both solve to ~1e-6, so the agreement is far closer)
-    np.testing.assert_allclose(t["diameter_ideal_m"], D_ideal, rtol=2e-5)
+    # held here to the solver tolerance 1e-6; measured 6e-9)
+    np.testing.assert_allclose(t["diameter_ideal_m"], D_ideal, rtol=1e-6)
     # the ideal line's ends come from the measured pure-liquid footprints
     assert t["gamma_sl_ideal_source"].str.contains("methanol footprint").all()
     assert t["gamma_sl_ideal_source"].str.contains("ethanol footprint").all()
@@ -190,10 +190,10 @@ def test_cli_on_seed_like_contact_angles(tmp_path):
     rho = rho_of(X)
     idx = [0, 8, 14, 20]  # 0, 21, 40, 100 %: independent solves at a few points (cost)
     D_i = [yl_diameter(th_ideal[i], glv_ideal[i], rho[i]) for i in idx]
-    np.testing.assert_allclose(t["diameter_ideal_m"].to_numpy()[idx], D_i, rtol=2e-5)
+    np.testing.assert_allclose(t["diameter_ideal_m"].to_numpy()[idx], D_i, rtol=1e-6)  # solver tol
     glv = sigma_csv(X)
     D_s = [yl_diameter(theta[i], glv[i], rho[i]) for i in idx]
-    np.testing.assert_allclose(t["diameter_sim_m"].to_numpy()[idx], D_s, rtol=2e-5)
+    np.testing.assert_allclose(t["diameter_sim_m"].to_numpy()[idx], D_s, rtol=1e-6)
     assert flagged_percents(t) == [21.0, 40.0]
     assert "sign and smooth-fit" in summary  # the angle uncertainty was propagated
     assert (t["diameter_sim_uncertainty_m"] > 0).all()
@@ -211,7 +211,7 @@ def test_seed_route_shows_the_cost_of_neglecting_gravity(tmp_path, independent_i
         assert math.isclose(t["contact_angle_footprint_deg"].iloc[i], th, rel_tol=1e-9)
         # ... then simulated with gravity: the independent solve at that angle
         D_g = yl_diameter(th, glv[i], rho[i])
-        assert math.isclose(t["diameter_sim_m"].iloc[i], D_g, rel_tol=2e-5)
+        assert math.isclose(t["diameter_sim_m"].iloc[i], D_g, rel_tol=1e-6)  # solver tolerance
         # the whole simulated - measured difference is the cost of neglecting gravity
         assert math.isclose(t["difference_rel"].iloc[i], D_g / D_meas[i] - 1, rel_tol=1e-3)
     np.testing.assert_allclose(t["difference_rel"], t["gravity_cost_rel"], rtol=1e-9)
@@ -369,3 +369,40 @@ def test_dataframe_in_other_units_is_an_error():
     with pytest.raises(InputError) as e:
         run_deviations("methanol-ethanol", measured=df, gravity=0.0)
     assert e.value.parameter == "measured" and e.value.value == "diameter_mm"
+
+
+def test_measured_gamma_sl_route_and_its_uncertainties(tmp_path):
+    # SYNTHETIC measured gamma_sl (16-17 mN/m, u 0.2 mN/m) and gamma_lv, zero gravity: every
+    # number below is a closed form (Young's equation and the spherical cap)
+    from mixwet.properties.substrates import load_substrate
+
+    x = np.array([0.0, 0.2, 0.4, 0.6, 1.0])
+    gsl = 0.016 + 0.001 * x + np.array([0, 2e-4, -2e-4, 1e-4, 0])
+    glv = sigma_csv(x)
+    p = tmp_path / "gsl.csv"
+    pd.DataFrame({"x1_mole": x, "T_K": T, "sigma_N_per_m": glv, "gamma_sl_N_per_m": gsl,
+                  "gamma_sl_N_per_m_uncertainty": 2e-4, "source": "SYNTHETIC"}).to_csv(p, index=False)
+    t = run_deviations("methanol-ethanol", measured=str(p), gravity=0.0).table
+    gsv = load_substrate("polycarbonate").gamma_sv
+    assert (t["gamma_sl_sim_source"] == "measured").all()
+    np.testing.assert_array_equal(t["gamma_sl_sim_N_per_m"], gsl)
+    # the ideal line through the measured pure ends, in mole fraction
+    assert t["gamma_sl_ideal_source"].str.contains("methanol measured, ethanol measured").all()
+    g_line = x * gsl[-1] + (1 - x) * gsl[0]
+    l_line = x * glv[-1] + (1 - x) * glv[0]
+    np.testing.assert_allclose(t["gamma_sl_ideal_N_per_m"], g_line, rtol=1e-14)
+
+    def D(gs, gl):
+        return cap_D(math.degrees(math.acos((gsv - gs) / gl)))
+
+    np.testing.assert_allclose(t["diameter_ideal_m"], [D(a, b) for a, b in zip(g_line, l_line, strict=True)], rtol=1e-10)
+    np.testing.assert_allclose(t["diameter_sim_m"], [D(a, b) for a, b in zip(gsl, glv, strict=True)], rtol=1e-10)
+    # simulated: gamma_sl moved by its u at each composition
+    u_sim = [abs(D(a + 2e-4, b) - D(a, b)) for a, b in zip(gsl, glv, strict=True)]
+    np.testing.assert_allclose(t["diameter_sim_uncertainty_m"], u_sim, rtol=1e-6)
+    # ideal: each pure end moved by its u, the two effects added in quadrature (common to all)
+    up = [[D(a, b) for a, b in zip(x * (gsl[-1] + 2e-4 * (j == 0)) + (1 - x) * (gsl[0] + 2e-4 * (j == 1)),
+                                  l_line, strict=True)] for j in (0, 1)]
+    base = np.array([D(a, b) for a, b in zip(g_line, l_line, strict=True)])
+    u_id = np.sqrt(sum((np.array(u) - base) ** 2 for u in up))
+    np.testing.assert_allclose(t["diameter_ideal_uncertainty_m"], u_id, rtol=1e-6)
