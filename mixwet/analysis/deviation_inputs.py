@@ -32,7 +32,7 @@ import numpy as np
 from .._validate import finite_array
 from ..errors import InputError
 
-__all__ = ["FootprintTask", "Context", "MeasuredValues", "SideInputs", "Footprints",
+__all__ = ["SolveFailure", "FootprintTask", "Context", "MeasuredValues", "SideInputs", "Footprints",
            "ideal_inputs", "simulated_inputs", "perturbations", "measured_at",
            "pick_concentrations", "QUANTITIES"]
 
@@ -40,6 +40,28 @@ __all__ = ["FootprintTask", "Context", "MeasuredValues", "SideInputs", "Footprin
 QUANTITIES = {"sigma": "sigma_N_per_m", "gamma_sl": "gamma_sl_N_per_m",
               "contact_angle": "contact_angle_deg", "diameter": "diameter_m"}
 _PURE_TOL = 1e-9  # a row at |x1 - 1| or |x1| below this is a pure liquid
+
+
+@dataclass(frozen=True)
+class SolveFailure:
+    """A drop or footprint that could not be solved, as a value (the table says why).
+
+    Attributes
+    ----------
+    kind : {"not converged", "not solved", "input"}
+        ConvergenceError; another MixwetError (a scene the tier cannot treat); an InputError
+        (e.g. a footprint no drop of that volume can have).
+    message : str
+    valid : str
+        The valid range of an InputError ("" otherwise).
+    """
+
+    kind: str
+    message: str
+    valid: str = ""
+
+    def __str__(self) -> str:
+        return f"{self.kind}: {self.message}"
 
 
 @dataclass(frozen=True)
@@ -159,7 +181,7 @@ def _column(df, col, n):
 class SideInputs:
     """The inputs of one side's drops, one entry per composition.
 
-    ``failure[i]`` is a :class:`~mixwet.analysis.deviations.SolveFailure` where an input could
+    ``failure[i]`` is a :class:`SolveFailure` where an input could
     not be made (then that drop is not solved), else None.
     """
 
@@ -212,7 +234,7 @@ def _footprint_value(fp: Footprints, task: FootprintTask, where: str):
     r = fp.get(task)
     if r is None:  # not solved yet (first pass)
         return math.nan, math.nan, None, math.nan
-    if hasattr(r, "contact_angle"):
+    if not isinstance(r, SolveFailure):  # a FootprintResult
         return float(r.contact_angle), float(r.gamma_sl), None, float(r.dtheta_ddiameter)
     if r.kind == "input":
         raise InputError(f"measured diameter at {where}", f"{task.diameter:.6g} m",

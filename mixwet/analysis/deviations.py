@@ -48,6 +48,7 @@ from ..errors import ConvergenceError, InputError, MixwetError, MixwetWarning
 from ..wetting.scene import STANDARD_GRAVITY
 from . import deviation_inputs as di
 from .anomalies import flag_anomalies
+from .deviation_inputs import SolveFailure
 from .grids import seed_grid
 
 __all__ = ["deviations", "run_deviations", "DeviationRun", "NORMALISATIONS",
@@ -75,28 +76,6 @@ class DeviationRun:
     ideal: list = field(default_factory=list)
     simulated: list = field(default_factory=list)
     meta: dict = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class SolveFailure:
-    """A drop or footprint that could not be solved, as a value (the table says why).
-
-    Attributes
-    ----------
-    kind : {"not converged", "not solved", "input"}
-        ConvergenceError; another MixwetError (a scene the tier cannot treat); an InputError
-        (e.g. a footprint no drop of that volume can have).
-    message : str
-    valid : str
-        The valid range of an InputError ("" otherwise).
-    """
-
-    kind: str
-    message: str
-    valid: str = ""
-
-    def __str__(self) -> str:
-        return f"{self.kind}: {self.message}"
 
 
 @dataclass(frozen=True)

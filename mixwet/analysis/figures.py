@@ -199,6 +199,11 @@ def fig_difference(run):
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.plot(t["percent"], t["difference"], "o-")
     _mark_flags(ax, t, "difference")
+    if "by_construction" in t and t["by_construction"].astype(str).str.contains(
+            "difference (", regex=False).all():
+        ax.text(0.5, 0.9, "identical by construction: the simulated drops were built from\n"
+                "these measured diameters (zero up to the solver tolerance)", ha="center",
+                va="top", transform=ax.transAxes, fontsize=8, bbox=dict(fc="lightyellow", ec="0.6"))
     return fig
 
 

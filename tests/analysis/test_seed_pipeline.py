@@ -406,3 +406,16 @@ def test_measured_gamma_sl_route_and_its_uncertainties(tmp_path):
     base = np.array([D(a, b) for a, b in zip(g_line, l_line, strict=True)])
     u_id = np.sqrt(sum((np.array(u) - base) ** 2 for u in up))
     np.testing.assert_allclose(t["diameter_ideal_uncertainty_m"], u_id, rtol=1e-6)
+
+
+def test_difference_figure_says_identical_by_construction(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from mixwet.analysis import figures
+
+    t = run_deviations("methanol-ethanol", measured=str(write_csv(tmp_path / "m.csv", D=zero_g_ideal())),
+                       gravity=0.0).table
+    fig = figures.fig_difference(t)
+    assert any("identical by construction" in x.get_text() for x in fig.axes[0].texts)
+    matplotlib.pyplot.close("all")
