@@ -188,7 +188,9 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
     footprint : {"consistent", "cap"}
         How a measured diameter becomes a contact angle: with the run's gravity (default; the
         simulated drop then has the measured diameter by construction) or, as the seed did,
-        through the zero-gravity spherical cap (then simulated with ``gravity``).
+        through the zero-gravity spherical cap (then simulated with ``gravity``). Footprints
+        are read as axisymmetric drops on a flat substrate (on ``surface="grooved"`` that is
+        the seed's approximation: the inverse has no groove model).
     tol : float, optional
         Solver tolerance [-] (relative); default 1e-6 on smooth surfaces, 1e-2 on grooved ones.
     gravity : float
