@@ -156,3 +156,14 @@ def test_steep_smooth_sweep_is_not_an_anomaly():
     y[8] += 0.05  # 50 uncertainties at 21 %
     f = flag_anomalies(X, y, 1e-3, k=3.0)
     assert f.indices.tolist() == [8]
+
+
+def test_values_below_zero_tol_have_no_sign():
+    # SYNTHETIC: a pure end that is zero up to round-off (-1e-12) next to positive values is
+    # an end-point "sign change" without zero_tol, and none with it
+    y = smooth(X)
+    y[0] = -1e-12
+    assert flag_anomalies(X, y).indices.tolist() == [0]
+    assert not flag_anomalies(X, y, zero_tol=1e-9).flag.any()
+    with pytest.raises(InputError):
+        flag_anomalies(X, y, zero_tol=-1.0)
