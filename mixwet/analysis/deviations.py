@@ -668,6 +668,13 @@ def _propagate(tab, ctx, sides: _Sides, results, norm, support) -> dict:
     if sides.ideal_pert:
         u = _spread(results["ideal"], [results[("ideal", j)] for j in range(len(sides.ideal_pert))])
         tab["diameter_ideal_uncertainty_m"] = np.where(np.isinf(tab["diameter_ideal_m"]), np.nan, u)
+    for side in ("sim", "ideal"):  # a perturbed drop that did not solve: say so, not a bare NaN
+        col = f"diameter_{side}_uncertainty_m"
+        if col in tab:
+            lost = np.isfinite(tab[f"diameter_{side}_m"]) & ~np.isfinite(tab[col])
+            for i in np.flatnonzero(lost.to_numpy()):
+                tab.loc[i, "note"] = _join(tab.loc[i, "note"], f"{side} diameter uncertainty not "
+                                           "propagated: a perturbed drop did not solve")
     if "diameter_measured_m" in tab:
         u_n = None
         if "diameter_measured_uncertainty_m" in tab:

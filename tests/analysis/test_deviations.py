@@ -338,3 +338,25 @@ def test_reversed_system_order_uses_the_same_measurements():
     rev = measured_at("vazquez1995-methanol-water", "water-methanol", 298.15, "mole")
     assert np.allclose(rev["x1"].to_numpy(), 1.0 - fwd["x1"].to_numpy()[::-1], rtol=0, atol=1e-12)
     assert np.array_equal(rev["sigma_N_per_m"].to_numpy(), fwd["sigma_N_per_m"].to_numpy()[::-1])
+
+
+def test_failed_perturbed_solve_is_a_note_not_a_bare_nan(monkeypatch):
+    import mixwet.wetting.solve as S
+    from mixwet.errors import ConvergenceError
+
+    real = S.solve
+
+    def picky(scene, method="auto", tol=1e-6, **kw):
+        if abs(scene.contact_angle - 61.0) < 1e-9:  # the 60 deg point moved by its 1 deg u
+            raise ConvergenceError("test-injected", 1, 1.0)
+        return real(scene, method=method, tol=tol, **kw)
+
+    monkeypatch.setattr(S, "solve", picky)
+    # SYNTHETIC angles with a 1 deg standard uncertainty (test only)
+    meas = pd.DataFrame({"x1": [0.0, 0.1, 0.2], "basis": "mole", "T_K": 298.15,
+                         "contact_angle_deg": [80.0, 60.0, 40.0], "contact_angle_deg_uncertainty": 1.0,
+                         "source": "SYNTHETIC", "system": "methanol-water"})
+    t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0)
+    u = t["diameter_sim_uncertainty_m"].to_numpy()
+    assert np.isnan(u[1]) and np.isfinite(u[[0, 2]]).all()
+    assert "sim diameter uncertainty not propagated" in t["note"].iloc[1]
