@@ -173,8 +173,12 @@ def test_default_grid_is_the_seeds():
     rel = t["rel_deviation_sim"].to_numpy()
     # pure ends: both sides are the same pure liquid (exact up to the 1e-6 solver tolerance)
     assert abs(rel[0]) < 1e-9 and abs(rel[-1]) < 1e-9
-    # Butler puts the mixture's sigma below the ideal line: lower angle, wider drop inside
-    assert (rel[1:-1] > 0).all()
+    # methanol + ethanol is ideal in sigma within Konobeev & Lyapin 1970's u = 0.3 mN/m
+    # (data/measured/konobeev1970-methanol-ethanol.csv): Butler stays within that of the ideal
+    # line, so the diameters differ by well under 1 % (measured: at most 0.24 %)
+    excess = (t["gamma_lv_sim_N_per_m"] - t["gamma_lv_ideal_N_per_m"]).abs()
+    assert (excess < 0.3e-3).all()
+    assert (np.abs(rel[1:-1]) < 5e-3).all() and (np.abs(rel[1:-1]) > 0).all()
 
 
 def test_bundled_lookup():
