@@ -362,16 +362,32 @@ class _Hess:
         return coo_matrix((self.data, (self.rows, self.cols)), shape=self.shape).toarray()
 
 
+# KKT patterns shared across problems of one topology, keyed by the triplet layout itself
+# (its bytes: equal keys mean equal arrays, so no collision can pick a wrong pattern)
 _PATTERN: dict = {}
+
+
+def _cached(prob, key, H):
+    """The entry cached on ``prob`` under ``key`` for H's triplet layout, or None. A
+    problem sees at most two layouts (with and without the grooves' line diagonal); the
+    stored rows and columns are compared in full, by identity first."""
+    hit = prob._pattern.get(key)
+    if hit is None:
+        return None
+    rows, cols, value = hit
+    same = (rows is H.rows or np.array_equal(rows, H.rows)) and \
+        (cols is H.cols or np.array_equal(cols, H.cols))
+    return value if same else None
+
 
 def _kkt_pattern(H):
     """CSC pattern of the bordered KKT matrix of H's triplet layout,
     cached on the problem (one topology) and, keyed by the layout, across problems."""
     prob, n = H.prob, H.N
-    pat = prob._pattern.get(len(H.rows))
+    pat = _cached(prob, len(H.rows), H)
     if pat is not None:
         return pat
-    key = (n, hash(H.rows.tobytes()), hash(H.cols.tobytes()))
+    key = (n, H.rows.dtype.str, H.rows.tobytes(), H.cols.dtype.str, H.cols.tobytes())
     pat = _PATTERN.get(key)
     if pat is None:
         idx = np.arange(n)
@@ -385,7 +401,7 @@ def _kkt_pattern(H):
         if len(_PATTERN) > 32:
             _PATTERN.clear()
         _PATTERN[key] = pat
-    prob._pattern[len(H.rows)] = pat
+    prob._pattern[len(H.rows)] = (H.rows, H.cols, pat)
     return pat
 
 
@@ -434,12 +450,13 @@ def _kkt_dense(H, g, shift):
     """Dense [[H + shift I, g], [g^T, 0]], its flat scatter index cached per topology."""
     n = H.N
     key = ("dense", len(H.rows))
-    lin = H.prob._pattern.get(key)
+    lin = _cached(H.prob, key, H)
     if lin is None:
         idx = np.arange(n)
         rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
         cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
-        lin = H.prob._pattern[key] = rows.astype(np.int64) * (n + 1) + cols
+        lin = rows.astype(np.int64) * (n + 1) + cols
+        H.prob._pattern[key] = (H.rows, H.cols, lin)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
     K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1)
     return _DenseLU(K)
