@@ -41,6 +41,9 @@ _API = {
     "Striped": "mixwet.wetting.substrate",
     "Grooved": "mixwet.wetting.substrate",
     "DropResult": "mixwet.wetting.result",
+    # scenes from the property layer (the builder above both)
+    "scene_from_mixture": "mixwet.scenes",
+    "substrate_geometry": "mixwet.scenes",
     "solve": "mixwet.wetting.solve",
     "solve_many": "mixwet.wetting.solve",
     "contact_angle_from_footprint": "mixwet.wetting.inverse",

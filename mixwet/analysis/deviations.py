@@ -193,6 +193,7 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
     import pandas as pd
 
     from ..properties.wetting_inputs import wetting_inputs
+    from ..scenes import substrate_geometry
     from ..wetting.scene import Scene
     from ..wetting.solve import METHODS
     from .sweep import parallel_map
@@ -227,7 +228,7 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
 
     ideal = wetting_inputs(system, xs, T, sub, basis=basis, model=ideal_model, eos=ideal_eos)
     nonid = wetting_inputs(system, xs, T, sub, basis=basis, model=nonideal_model, eos=eos)
-    geometry = ideal["geometry"]
+    geometry = substrate_geometry(ideal["substrate"])
     gsv = np.broadcast_to(np.asarray(nonid["gamma_sv"], dtype=float), (n,))
     rho = np.broadcast_to(np.asarray(nonid["density"], dtype=float), (n,))
 
@@ -454,7 +455,8 @@ def _flags(tab, series, k, notes):
 def _substrate_for(substrate, surface):
     if isinstance(substrate, str):
         return _substrate_label(substrate, surface)
-    if surface == "grooved" and getattr(substrate, "geometry", substrate).__class__.__name__ == "Flat":
+    if surface == "grooved" and (getattr(substrate, "kind", None) == "flat"
+                                 or substrate.__class__.__name__ == "Flat"):
         raise InputError("surface", surface, "'smooth' for a flat substrate object (give a grooved "
                          "substrate, or a catalogue name, for 'grooved')")
     return substrate

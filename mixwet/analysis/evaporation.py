@@ -179,7 +179,7 @@ def evaporating_drop(system: str, x0: float, T: float, substrate="polycarbonate"
     """
     from ..properties.composition import convert_composition, parse_system
     from ..properties.pure import get_compound
-    from ..wetting.scene import Scene
+    from ..scenes import scene_from_mixture
     from ..wetting.solve import solve
 
     if evaporated_fraction is None:
@@ -197,13 +197,13 @@ def evaporating_drop(system: str, x0: float, T: float, substrate="polycarbonate"
     vol = volume0 * np.exp(d["ln_n_ratio"].to_numpy()) * vm / vm0
     rows = []
     for xi, vi in zip(x, vol, strict=True):
-        sc = Scene.from_mixture(system, float(xi), T, substrate, float(vi), basis="mole",
+        sc = scene_from_mixture(system, float(xi), T, substrate, float(vi), basis="mole",
                                 model=model, eos=eos)
         r = solve(sc, method=method, tol=tol)
         rows.append((float(sc.surface_tension), float(sc.contact_angle), r.base_diameter,
                      r.tier, bool(r.converged)))
     sig, th, D, tier, conv = (list(c) for c in zip(*rows, strict=True))
-    D0 = solve(Scene.from_mixture(system, x0, T, substrate, volume0, basis=basis, model=model,
+    D0 = solve(scene_from_mixture(system, x0, T, substrate, volume0, basis=basis, model=model,
                                   eos=eos), method=method, tol=tol).base_diameter
     d["volume_m3"] = vol
     d["surface_tension_N_per_m"] = sig

@@ -247,14 +247,14 @@ def sweep(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, basis: s
 def _solve_point(task) -> dict:
     """Solve one sweep point; convergence failures become a row that says why."""
     p, o = task
-    from ..wetting.scene import Scene
+    from ..scenes import scene_from_mixture
     from ..wetting.solve import solve
 
     sub = p["substrate"]
     row = dict(system=p["system"], substrate=sub if isinstance(sub, str) else
                getattr(sub, "name", type(sub).__name__), basis=o["basis"], x1=p["x"], T_K=p["T"],
                volume_m3=p["volume"], model=o["model"], eos=o["eos"])
-    scene = Scene.from_mixture(p["system"], p["x"], p["T"], sub, p["volume"], basis=o["basis"],
+    scene = scene_from_mixture(p["system"], p["x"], p["T"], sub, p["volume"], basis=o["basis"],
                                model=o["model"], eos=o["eos"])
     row.update(surface_tension_N_per_m=float(scene.surface_tension),
                young_contact_angle_deg=float(scene.contact_angle),

@@ -83,7 +83,9 @@ def build_scene(args):
                                  "omitted with --system (the property layer supplies it)")
         if args.x is None or args.T is None:
             raise InputError("--x" if args.x is None else "--T", None, "given with --system")
-        return Scene.from_mixture(args.system, number(args.x, "--x"),
+        from ..scenes import scene_from_mixture
+
+        return scene_from_mixture(args.system, number(args.x, "--x"),
                                   number(args.T, "--T", "temperature"),
                                   args.substrate or "polycarbonate",
                                   volume, basis=args.basis, model=args.model, eos=args.eos,
@@ -95,9 +97,9 @@ def build_scene(args):
     density = 0.0 if args.density is None else number(args.density, "--density", "density")
     extra = {}
     if args.substrate:
-        from ..properties.substrates import load_substrate
+        from ..scenes import substrate_geometry
 
-        extra["substrate"] = load_substrate(args.substrate).geometry
+        extra["substrate"] = substrate_geometry(args.substrate)
     return Scene(volume=volume,
                  surface_tension=number(args.surface_tension, "--surface-tension", "surface_tension"),
                  contact_angle=number(args.contact_angle, "--contact-angle", "angle"),

@@ -88,6 +88,7 @@ import numpy as np
 
 from .._validate import choice
 from ..errors import InputError
+from ..physics import wall_tension
 
 __all__ = ["fe_text", "write_fe", "groove_rings_needed", "line_edges_command",
            "contact_line_extents"]
@@ -146,11 +147,11 @@ def _wall_expr(scene, L, gamma, delta):
     from ..wetting.substrate import Flat, Grooved, Striped
 
     sub = scene.substrate
-    wb = -gamma * math.cos(math.radians(float(scene.contact_angle)))
+    wb = float(wall_tension(gamma, float(scene.contact_angle)))
     if isinstance(sub, Flat) or (isinstance(sub, Grooved) and sub.depth == 0.0):
         return f"(({wb!r})*y)", {"WALLT": wb}
     if isinstance(sub, Striped):
-        ws = -gamma * math.cos(math.radians(sub.contact_angle))
+        ws = float(wall_tension(gamma, sub.contact_angle))
         narrow = min(sub.width, sub.period - sub.width)
         d = (0.1 * narrow if delta is None else float(delta)) / L
         P, W, off = sub.period / L, sub.width / L, sub.offset / L
@@ -173,7 +174,7 @@ def _groove_exprs(scene, L, gamma, rho):
     """Constraint formula, energy and content integrands on z = f(y) (see module docstring)
     for lengths in units of L [m], tension gamma [N/m] and density rho [kg/m^3]."""
     sub = scene.substrate
-    w0 = -gamma * math.cos(math.radians(float(scene.contact_angle)))
+    w0 = float(wall_tension(gamma, float(scene.contact_angle)))
     A = 0.5 * sub.depth / L
     k = 2.0 * math.pi * L / sub.pitch
     m = (A * k) ** 2
@@ -201,12 +202,12 @@ def _start_mesh(scene, rings, delta=None):
 
         sub = scene.substrate
         groove = GrooveSurface(sub.pitch / L, sub.depth / L,
-                               -math.cos(math.radians(float(scene.contact_angle))))
+                               float(wall_tension(1.0, float(scene.contact_angle))))
         theta0 = _wenzel_angle(scene)
     else:
-        from ..wetting.mesh.solver import _wall_and_start
+        from ..wetting.mesh.solver import wall_and_start
 
-        _, theta0, wextra = _wall_and_start(scene, L, delta)
+        _, theta0, wextra = wall_and_start(scene, L, delta)
         y0 = wextra.get("y0", 0.0)
     r, z, _ = cap_profile(theta0, 1.0)
     m = build_from_profile(r, z, int(rings))

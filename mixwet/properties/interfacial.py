@@ -28,6 +28,7 @@ import numpy as np
 
 from .._validate import choice, finite_array, in_range
 from ..errors import ConvergenceError, InputError
+from ..physics import wall_tension, young_angle, young_cos
 
 __all__ = [
     "EOS",
@@ -85,8 +86,7 @@ def young_contact_angle(gamma_sv, gamma_sl, gamma_lv):
     gsv = _tension("gamma_sv", gamma_sv)
     gsl = finite_array("gamma_sl", gamma_sl)
     glv = in_range("gamma_lv", gamma_lv, 0.0, None, lo_open=True, unit="N/m")
-    cos_t = np.clip((gsv - gsl) / glv, -1.0, 1.0)
-    return _out(np.degrees(np.arccos(cos_t)))
+    return _out(young_angle(young_cos(gsv, gsl, glv)))
 
 
 def young_gamma_sl(theta, gamma_sv, gamma_lv):
@@ -115,7 +115,7 @@ def young_gamma_sl(theta, gamma_sv, gamma_lv):
     th = in_range("theta", theta, 0.0, 180.0, unit="deg")
     gsv = _tension("gamma_sv", gamma_sv)
     glv = in_range("gamma_lv", gamma_lv, 0.0, None, lo_open=True, unit="N/m")
-    return _out(gsv - glv * np.cos(np.radians(th)))
+    return _out(gsv + wall_tension(glv, th))
 
 
 def spreading_coefficient(gamma_sv, gamma_sl, gamma_lv):

@@ -17,10 +17,13 @@ Define your own substrate with a dict (or keyword overrides of a catalogue row):
 
 Keys: ``gamma_sv`` [N/m] (or ``water_contact_angle_deg`` [deg] with ``water_angle_T_K``
 [K], default 293.15), optional ``gamma_sv_d`` [N/m] (the polar part is the remainder, or
-give ``gamma_sv_p``), ``geometry`` ("flat", "grooved", or a
-:class:`~mixwet.wetting.substrate.Flat`/``Grooved`` instance), ``pitch`` [m], ``depth``
-[m], ``profile`` ("sinusoidal"|"rectangular"), ``ridge_width`` [m], ``description``,
-``source``.
+give ``gamma_sv_p``), ``geometry`` ("flat", "grooved", or an object with the attributes
+``pitch``, ``depth``, ``profile``, ``ridge_width``, ``side_angle`` such as the solvers'
+``Grooved``), ``pitch`` [m], ``depth`` [m], ``profile`` ("sinusoidal"|"rectangular"),
+``ridge_width`` [m], ``side_angle`` [deg], ``description``, ``source``.
+
+This module describes the solid only; the geometry the solvers see is built from it one
+layer up, by :func:`mixwet.scenes.substrate_geometry`.
 
 A string ``"name:key=value,key=value"`` applies overrides to a catalogue row; lengths
 (``pitch``, ``depth``, ``ridge_width``) and tensions (``gamma_sv``, ``gamma_sv_d``,
@@ -99,26 +102,23 @@ class Substrate:
     confidence: str = ""
     notes: str = ""
 
-    @property
-    def geometry(self):
-        """The :class:`~mixwet.wetting.substrate.Flat` or ``Grooved`` the solver sees.
+    def require_depth(self) -> Substrate:
+        """This substrate, if its geometry is complete; a grooved one needs its depth.
 
         Raises :class:`~mixwet.errors.InputError` for a grooved substrate whose depth is
         unknown (set it: ``load_substrate(name, depth=...)``).
-        """
-        from ..wetting.substrate import Flat, Grooved
 
-        if self.kind == "flat":
-            return Flat()
-        if self.depth is None:
+        Examples
+        --------
+        >>> load_substrate("dvd-polycarbonate", depth=1.2e-7).require_depth().depth
+        1.2e-07
+        """
+        if self.kind == "grooved" and self.depth is None:
             raise InputError(f"{self.name}.depth", None, "a groove depth [m] >= 0: no published "
                              f"depth is catalogued for {self.name!r}; set it with "
                              f"load_substrate({self.name!r}, depth=...) or the substrate "
                              f"string '{self.name}:depth=120nm' (your value)")
-        rect = self.profile == "rectangular"
-        return Grooved(pitch=self.pitch, depth=self.depth, profile=self.profile,
-                       ridge_width=self.ridge_width if rect else None,
-                       side_angle=self.side_angle if rect else None)
+        return self
 
     def replace(self, **changes) -> Substrate:
         """A copy with fields changed (re-validated through :func:`load_substrate`)."""
@@ -193,9 +193,9 @@ def load_substrate(substrate="polycarbonate", **overrides) -> Substrate:
     >>> s = load_substrate("grooved-polycarbonate")
     >>> s.kind, s.pitch, s.depth
     ('grooved', 1.6e-06, 2e-07)
-    >>> load_substrate({"name": "glass", "gamma_sv": 0.06}).geometry.name
+    >>> load_substrate({"name": "glass", "gamma_sv": 0.06}).kind
     'flat'
-    >>> load_substrate("dvd-polycarbonate:depth=120nm").geometry.depth
+    >>> load_substrate("dvd-polycarbonate:depth=120nm").depth
     1.2e-07
     """
     if isinstance(substrate, Substrate):
@@ -275,14 +275,17 @@ def _parse_overrides(text: str, opts: str) -> dict:
 def _build(spec: dict) -> Substrate:
     name = str(spec.get("name", "user-defined"))
     geom = spec.get("geometry", "flat")
-    from ..wetting.substrate import Flat, Grooved
-
-    if isinstance(geom, Flat):
-        geom = "flat"
-    elif isinstance(geom, Grooved):
-        spec = {**spec, "pitch": geom.pitch, "depth": geom.depth, "profile": geom.profile,
-                "ridge_width": geom.ridge_width, "side_angle": geom.side_angle}
-        geom = "grooved"
+    if not isinstance(geom, str):
+        # a geometry object (the solvers' Flat or Grooved): read by its attributes, so
+        # that this layer needs nothing from the wetting layer
+        if hasattr(geom, "pitch") and hasattr(geom, "depth"):
+            spec = {**spec, "pitch": geom.pitch, "depth": geom.depth,
+                    "profile": getattr(geom, "profile", None),
+                    "ridge_width": getattr(geom, "ridge_width", None),
+                    "side_angle": getattr(geom, "side_angle", None)}
+            geom = "grooved"
+        elif getattr(geom, "name", None) == "flat":
+            geom = "flat"
     kind = choice("geometry", geom, ["flat", "grooved"])
     # surface energy
     basis = spec.get("_basis")
@@ -334,7 +337,4 @@ def _build(spec: dict) -> Substrate:
         if fields["profile"] == "rectangular" and sa is not None:
             fields["side_angle"] = float(in_range("side_angle", sa, 0.0, 90.0, lo_open=True,
                                                   unit="deg"))
-    sub = Substrate(**fields)
-    if kind == "grooved" and sub.depth is not None:
-        sub.geometry  # validate the geometry now  # noqa: B018
-    return sub
+    return Substrate(**fields)

@@ -1,4 +1,5 @@
-"""Everything a drop scene needs from the property layer, in one call.
+"""Everything a drop scene needs from the property layer, in one call. The scene itself
+is built one layer up, by :func:`mixwet.scenes.scene_from_mixture`.
 
 :func:`wetting_inputs` combines the mixture surface tension (a mixing model), the liquid
 density (ideal mixing of pure molar volumes), the substrate (catalogue or user-defined) and
@@ -27,6 +28,7 @@ import numpy as np
 from .._paths import data_dir
 from .._validate import choice, in_range
 from ..errors import DataError, InputError
+from ..physics import young_angle, young_cos
 from .interfacial import (
     EOS,
     gamma_sl_girifalco_good,
@@ -131,23 +133,23 @@ def wetting_inputs(system, x, T, substrate="polycarbonate", *, basis="mole", mod
         Neumann's equation of state.
     require_geometry : bool
         If True (default) a grooved substrate without a known depth is an error (a drop
-        scene needs it); if False (property tables) ``geometry`` is None there.
+        scene needs it); if False (property tables) it is accepted.
 
     Returns
     -------
     dict
         ``surface_tension`` [N/m], ``density`` [kg/m^3], ``contact_angle`` [deg] (0.0 where
         it spreads), ``spreads`` (bool), ``gamma_sv`` [N/m], ``gamma_sl`` [N/m],
-        ``spreading_coefficient`` [N/m], ``geometry`` (a ``Flat`` or ``Grooved``; None
-        only with ``require_geometry=False`` and an unknown groove depth),
-        ``substrate`` (the :class:`Substrate`), ``label`` (str), ``basis``, ``model``,
+        ``spreading_coefficient`` [N/m], ``substrate`` (the :class:`Substrate`; the
+        geometry a drop solver sees is built from it by
+        :func:`mixwet.scenes.substrate_geometry`), ``label`` (str), ``basis``, ``model``,
         ``eos``. Numbers are floats for scalar input, arrays (``spreads`` a bool array)
         otherwise.
 
     Examples
     --------
     >>> d = wetting_inputs("water-methanol", 0.8, 298.15, "polycarbonate")
-    >>> d["spreads"], 0 < d["contact_angle"] < 90, d["geometry"].name
+    >>> d["spreads"], 0 < d["contact_angle"] < 90, d["substrate"].kind
     (False, True, 'flat')
     >>> wetting_inputs("methanol-ethanol", 0.2, 298.15, "polycarbonate")["spreads"]
     True
@@ -159,10 +161,8 @@ def wetting_inputs(system, x, T, substrate="polycarbonate", *, basis="mole", mod
     if pure_contact_angles is not None and eos != "ideal":
         raise InputError("pure_contact_angles", pure_contact_angles, "None unless eos='ideal'")
     sub = substrate if isinstance(substrate, Substrate) else load_substrate(substrate)
-    if require_geometry or sub.kind == "flat" or sub.depth is not None:
-        geometry = sub.geometry
-    else:
-        geometry = None
+    if require_geometry:
+        sub.require_depth()
     names = parse_system(system)
     T_arr = in_range("T", T, 0.0, None, lo_open=True, unit="K")
     sigma = np.asarray(mixture_sigma(system, x, T, model=model, basis=basis), dtype=float)
@@ -194,9 +194,8 @@ def wetting_inputs(system, x, T, substrate="polycarbonate", *, basis="mole", mod
                 gsl_pure = young_gamma_sl(th, gsv, pure_sig)
             gsl = np.sum(xm * gsl_pure, axis=-1)
     S = np.asarray(spreading_coefficient(gsv, gsl, sigma), dtype=float)
-    cos_t = np.clip((gsv - gsl) / sigma, -1.0, 1.0)
     sp = S >= 0.0
-    theta = np.where(sp, 0.0, np.degrees(np.arccos(cos_t)))
+    theta = np.where(sp, 0.0, young_angle(young_cos(gsv, gsl, sigma)))
     xs = np.asarray(x, dtype=float)
     label = (f"{system_label(system)} x={_fmt(xs)} ({basis}) T={_fmt(T_arr)} K on {sub.name} "
              f"[sigma: {model}, gamma_sl: {eos}]")
@@ -210,7 +209,6 @@ def wetting_inputs(system, x, T, substrate="polycarbonate", *, basis="mole", mod
         "gamma_sv": f(np.broadcast_to(gsv, sigma.shape)),
         "gamma_sl": f(np.broadcast_to(gsl, sigma.shape)),
         "spreading_coefficient": f(S),
-        "geometry": geometry,
         "substrate": sub,
         "label": label,
         "basis": basis,

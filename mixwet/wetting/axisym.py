@@ -303,15 +303,13 @@ def solve_axisym(scene, tol: float = 1e-8, *, n_profile: int = 201, max_iter: in
     >>> round(r.base_radius, 9), round(r.energy, 9)  # reference: surface-evolver.md table
     (1.025240589, 2.799631664)
     """
-    from .result import DropResult
+    from .result import DropResult, spreads_result
 
     t_start = time.perf_counter()
     if scene.is_batch:
         raise InputError("scene", "batch scene", "a scalar scene (use solve() or solve_many() "
                          "for batches)")
     if scene.spreads:
-        from .solve import spreads_result
-
         return spreads_result(scene)
     tol = float(in_range("tol", tol, TOL_MIN, 1, hi_open=True, unit="relative"))
     # the validated range of the method; outside it the shooting is not trusted (and a drop of

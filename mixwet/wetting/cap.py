@@ -190,12 +190,10 @@ def solve_cap(scene, tol=None, *, n_profile: int = 201):
     >>> round(r.energy, 10), r.tier
     (3.8383165854, 'cap')
     """
-    from .result import DropResult
+    from .result import DropResult, spreads_result
 
     t0 = time.perf_counter()
     if scene.spreads:
-        from .solve import spreads_result
-
         return spreads_result(scene)
     g = cap_geometry(scene.volume, scene.contact_angle)
     gamma = np.asarray(scene.surface_tension, dtype=float)

@@ -1,4 +1,5 @@
-"""The one result type returned by every solver tier."""
+"""The one result type returned by every solver tier, and the constructors of the results
+that no tier computes (complete wetting, wicking grooves)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DropResult"]
+__all__ = ["DropResult", "spreads_result", "wicking_result"]
 
 
 @dataclass(frozen=True)
@@ -125,3 +126,69 @@ def _num(x):
     if isinstance(x, np.generic):
         x = x.item()
     return float(x) if isinstance(x, (int, float)) else x
+
+
+def spreads_result(scene) -> DropResult:
+    """The result for a scene that spreads completely (no finite contact angle).
+
+    Fields: ``spreads=True``, ``tier="none"``, ``converged=True``, ``base_radius``,
+    ``base_diameter``, ``contact_area`` and ``lv_area`` = inf, ``height`` = 0,
+    ``contact_angle`` = 0 [deg], ``energy`` = 0 [J] and ``pressure`` = 0 [Pa] (the limits
+    for a film thinning without bound), ``volume`` = the scene's volume [m^3].
+
+    Parameters
+    ----------
+    scene : Scene
+        A scene with ``spreads=True``.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> r = spreads_result(Scene(1e-9, 0.02, 0.0, spreads=True))
+    >>> r.tier, r.base_diameter, r.height, r.converged
+    ('none', inf, 0.0, True)
+    """
+    inf = math.inf
+    vol = scene.volume
+    return DropResult(
+        base_radius=inf, base_diameter=inf, contact_area=inf, height=0.0, lv_area=inf,
+        volume=float(np.max(vol)) if np.ndim(vol) else float(vol), contact_angle=0.0,
+        energy=0.0, pressure=0.0, tier="none",
+        reason="complete wetting (spreading coefficient >= 0): the liquid spreads into a film",
+        converged=True, iterations=0, error_estimate=0.0, wall_time=0.0,
+        base_diameter_parallel=inf, base_diameter_perpendicular=inf,
+        contact_angle_parallel=0.0, contact_angle_perpendicular=0.0, aspect_ratio=1.0,
+        spreads=True)
+
+
+def wicking_result(scene):
+    """The "spreads" DropResult (tier "none") for a grooved scene whose grooves wick.
+
+    Complete Wenzel wetting (hemiwicking, :func:`mixwet.wetting.mesh.substrates.effective.wicks`):
+    r cos(theta_Y) >= 1 with r the roughness of the groove cross-section [-]. The fields
+    are those of :func:`spreads_result`; ``reason`` gives r cos(theta_Y) and ``extra``
+    holds ``roughness`` [-], ``r_cos_theta_y`` [-] and the model.
+
+    Parameters
+    ----------
+    scene : Scene
+        A scene on a :class:`~mixwet.wetting.substrate.Grooved` substrate.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> from mixwet.wetting.substrate import Grooved
+    >>> sub = Grooved(pitch=1e-6, depth=1e-6)          # roughness r = 2.305
+    >>> r = wicking_result(Scene(1e-9, 0.05, 30.0, substrate=sub))
+    >>> r.tier, r.spreads, round(r.extra["r_cos_theta_y"], 3)
+    ('none', True, 1.996)
+    """
+    sub = scene.substrate
+    th = float(scene.contact_angle)
+    c = sub.roughness * math.cos(math.radians(th))
+    reason = (f"complete Wenzel wetting (hemiwicking): roughness r = {sub.roughness:.4g} times "
+              f"cos(theta_Y = {th:.4g} deg) = {c:.4g} >= 1, so the grooves wick the liquid and "
+              "it spreads along them into a film (no finite drop)")
+    return spreads_result(scene).replace(
+        reason=reason, extra={"grooves": "effective", "roughness": sub.roughness,
+                              "r_cos_theta_y": c, "pinning": "none (wicking)"})

@@ -1,4 +1,8 @@
-"""The scene: everything a solver needs, in SI units, and nothing it must look up."""
+"""The scene: everything a solver needs, in SI units, and nothing it must look up.
+
+A scene for a liquid mixture, with its numbers from the property layer, comes from
+:func:`mixwet.scenes.scene_from_mixture` (``mixwet.scene_from_mixture``), one layer up.
+"""
 
 from __future__ import annotations
 
@@ -9,6 +13,7 @@ import numpy as np
 
 from .._validate import in_range
 from ..errors import InputError
+from ..physics import wall_tension, young_angle, young_cos
 from .substrate import Flat, Grooved, Striped
 
 __all__ = ["Scene", "STANDARD_GRAVITY"]
@@ -70,14 +75,14 @@ class Scene:
         set_("gravity", in_range("gravity", self.gravity, 0, None, unit="m/s^2"))
         if not isinstance(self.substrate, (Flat, Striped, Grooved)):
             raise InputError("substrate", self.substrate, "a Flat, Striped or Grooved substrate "
-                             "(or a catalogue name through Scene.from_mixture)")
+                             "(or a catalogue name through mixwet.scene_from_mixture)")
         if self.contact_angle is None:
             if self.gamma_sv is None or self.gamma_sl is None:
                 raise InputError("contact_angle", None, "0 < contact_angle < 180 [deg], or both "
                                  "gamma_sv and gamma_sl [N/m]")
             gsv = in_range("gamma_sv", self.gamma_sv, 0, None, unit="N/m")
             gsl = in_range("gamma_sl", self.gamma_sl, unit="N/m")
-            cos_t = (gsv - gsl) / self.surface_tension
+            cos_t = young_cos(gsv, gsl, self.surface_tension)
             if np.any(cos_t <= -1.0):
                 raise InputError("gamma_sl", self.gamma_sl, "gamma_sl - gamma_sv < gamma_lv "
                                  "(otherwise the liquid does not wet at all: theta = 180 deg)")
@@ -88,7 +93,7 @@ class Scene:
                 raise InputError("gamma_sl", self.gamma_sl, "all points partially wetting or all "
                                  "spreading in one array scene")
             else:
-                set_("contact_angle", np.degrees(np.arccos(cos_t)))
+                set_("contact_angle", young_angle(cos_t))
         elif self.spreads:
             set_("contact_angle", in_range("contact_angle", self.contact_angle, 0, 0, unit="deg"))
         else:
@@ -110,7 +115,7 @@ class Scene:
     @property
     def wall_tension(self):
         """gamma_sl - gamma_sv = -gamma_lv cos(theta) [N/m], the energy per wetted area."""
-        return -self.surface_tension * np.cos(self.theta_rad)
+        return wall_tension(self.surface_tension, self.contact_angle)
 
     @property
     def capillary_constant(self):
@@ -134,50 +139,6 @@ class Scene:
         import dataclasses
 
         return dataclasses.replace(self, **changes)
-
-    @classmethod
-    def from_mixture(cls, system, x, T, substrate="polycarbonate", volume=9e-9, *,
-                     basis="mole", model="ideal", eos="neumann", gravity=STANDARD_GRAVITY):
-        """Build a scene from the property layer.
-
-        Parameters
-        ----------
-        system : str
-            Mixture, e.g. ``"methanol-ethanol"`` (first-named component is x1), or a pure
-            compound name.
-        x : float
-            Fraction of the first-named component in ``basis``, [0, 1].
-        T : float
-            Temperature [K].
-        substrate : str or Flat/Striped/Grooved
-            A name from the substrate catalogue (``data/substrates.csv``), e.g.
-            ``"polycarbonate"`` or ``"grooved-polycarbonate"``.
-        volume : float
-            Drop volume [m^3]; default 9e-9 (9 uL, as in the seed paper).
-        basis : {"mole", "mass", "volume"}
-            Composition basis of ``x``.
-        model : str
-            Mixture surface-tension model (see :func:`mixwet.mixture_properties`).
-        eos : str
-            Equation of state for gamma_sl (``"neumann"``, ``"girifalco-good"``, ``"owrk"``,
-            ``"ideal"``).
-        """
-        from ..properties.wetting_inputs import wetting_inputs
-
-        d = wetting_inputs(system, x, T, substrate, basis=basis, model=model, eos=eos)
-        sp = np.asarray(d["spreads"], dtype=bool)
-        if sp.ndim and sp.any() and not sp.all():
-            raise InputError("x", x, "compositions that all wet partially or all spread in one "
-                             "array scene (spreading at x = "
-                             f"{np.asarray(x, dtype=float)[sp].ravel()[:3].tolist()}); use one "
-                             "scene per composition, e.g. mixwet.analysis sweeps")
-        spreads = bool(sp.all())
-        theta = d["contact_angle"]
-        if spreads:
-            theta = 0.0 if sp.ndim == 0 else np.zeros(sp.shape)
-        return cls(volume=volume, surface_tension=d["surface_tension"], contact_angle=theta,
-                   density=d["density"], gravity=gravity, substrate=d["geometry"],
-                   spreads=spreads, label=d.get("label", ""))
 
 
 def _scalar(a):

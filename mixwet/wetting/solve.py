@@ -24,14 +24,13 @@ without bound has no finite equilibrium); nothing is NaN.
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
 
 from .._validate import choice, in_range
 from ..errors import InputError, MixwetError
-from .result import DropResult
+from .result import DropResult, spreads_result
 
 __all__ = ["solve", "solve_many", "spreads_result", "gravity_error", "METHODS", "DEFAULT_TOL",
            "MESH_DEFAULT_TOL"]
@@ -39,39 +38,6 @@ __all__ = ["solve", "solve_many", "spreads_result", "gravity_error", "METHODS", 
 METHODS = ("auto", "cap", "axisym", "mesh")
 DEFAULT_TOL = 1e-6  # [-] cap and axisym
 MESH_DEFAULT_TOL = 1e-3  # [-] mesh tier (1e-4 costs 0.1-2 s, 1e-5 2-5 s per drop)
-
-
-def spreads_result(scene) -> DropResult:
-    """The result for a scene that spreads completely (no finite contact angle).
-
-    Fields: ``spreads=True``, ``tier="none"``, ``converged=True``, ``base_radius``,
-    ``base_diameter``, ``contact_area`` and ``lv_area`` = inf, ``height`` = 0,
-    ``contact_angle`` = 0 [deg], ``energy`` = 0 [J] and ``pressure`` = 0 [Pa] (the limits
-    for a film thinning without bound), ``volume`` = the scene's volume [m^3].
-
-    Parameters
-    ----------
-    scene : Scene
-        A scene with ``spreads=True``.
-
-    Examples
-    --------
-    >>> from mixwet.wetting.scene import Scene
-    >>> r = spreads_result(Scene(1e-9, 0.02, 0.0, spreads=True))
-    >>> r.tier, r.base_diameter, r.height, r.converged
-    ('none', inf, 0.0, True)
-    """
-    inf = math.inf
-    vol = scene.volume
-    return DropResult(
-        base_radius=inf, base_diameter=inf, contact_area=inf, height=0.0, lv_area=inf,
-        volume=float(np.max(vol)) if np.ndim(vol) else float(vol), contact_angle=0.0,
-        energy=0.0, pressure=0.0, tier="none",
-        reason="complete wetting (spreading coefficient >= 0): the liquid spreads into a film",
-        converged=True, iterations=0, error_estimate=0.0, wall_time=0.0,
-        base_diameter_parallel=inf, base_diameter_perpendicular=inf,
-        contact_angle_parallel=0.0, contact_angle_perpendicular=0.0, aspect_ratio=1.0,
-        spreads=True)
 
 
 def _check_tol(tol, scene=None, method: str = "auto") -> float:

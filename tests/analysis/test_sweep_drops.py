@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mixwet import Scene, solve
+from mixwet import scene_from_mixture, solve
 from mixwet.analysis.sweep import sweep
 from mixwet.cli import main
 
@@ -26,7 +26,7 @@ def test_grid_and_values(serial):
     assert len(serial) == 3 * 2 * 2 * 2 and serial["converged"].all()
     row = serial.iloc[5]  # x = 0.2, T = 298.15, V = 1 nL, polycarbonate
     assert (row.x1, row.T_K, row.volume_m3, row.substrate) == (0.2, 298.15, 1e-9, "polycarbonate")
-    direct = solve(Scene.from_mixture("methanol-water", 0.2, 298.15, "polycarbonate", 1e-9))
+    direct = solve(scene_from_mixture("methanol-water", 0.2, 298.15, "polycarbonate", 1e-9))
     assert row.base_diameter_m == direct.base_diameter
     assert (serial["basis"] == "mole").all()
 

@@ -292,9 +292,9 @@ def test_catalogue_cd_r_narrow_bands_converge_or_say_so(theta):
     # at the a_W/4 probe) and now converges; 54.76 deg needs aspect > 4, which the ring mesh
     # cannot represent: it must then raise a ConvergenceError with its state, never return
     # a wrong converged answer.
-    from mixwet.properties.substrates import load_substrate
+    from mixwet.scenes import substrate_geometry
 
-    sub = load_substrate("grooved-polycarbonate").geometry
+    sub = substrate_geometry("grooved-polycarbonate")
     try:
         r = solve_mesh(_water(sub, theta=theta), tol=1e-2)
     except ConvergenceError as e:

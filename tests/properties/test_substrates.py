@@ -9,6 +9,7 @@ from mixwet.errors import InputError
 from mixwet.properties.interfacial import gamma_sl_neumann, young_contact_angle
 from mixwet.properties.pure import get_compound
 from mixwet.properties.substrates import Substrate, catalogue_names, load_substrate
+from mixwet.scenes import substrate_geometry
 from mixwet.wetting.substrate import Flat, Grooved
 
 
@@ -26,13 +27,13 @@ def test_polycarbonate_gamma_sv_reproduces_the_published_water_angle():
     s = load_substrate("polycarbonate")
     glv = float(get_compound("water").sigma(293.15))
     assert young_contact_angle(s.gamma_sv, gamma_sl_neumann(s.gamma_sv, glv), glv) == pytest.approx(82.0, abs=1e-7)
-    assert isinstance(s.geometry, Flat)
+    assert isinstance(substrate_geometry(s), Flat)
     assert "Neumann" in s.gamma_sv_basis
 
 
 def test_cd_and_dvd_geometry():
     cd = load_substrate("grooved-polycarbonate")
-    g = cd.geometry
+    g = substrate_geometry(cd)
     # CD pitch 1.6 um (what-when-how / itwissen), CD-R groove depth 0.200 um (itwissen.info)
     assert isinstance(g, Grooved) and g.pitch == 1.6e-6 and g.depth == 2.0e-7
     assert load_substrate("cd").name == "grooved-polycarbonate"
@@ -40,22 +41,24 @@ def test_cd_and_dvd_geometry():
     assert dvd.pitch == 7.4e-7            # DVD track pitch 0.74 um
     assert dvd.depth is None              # no published groove depth found: the user must set it
     with pytest.raises(InputError, match="depth"):
-        _ = dvd.geometry
-    g2 = load_substrate("dvd-polycarbonate", depth=1.2e-7).geometry
+        dvd.require_depth()
+    with pytest.raises(InputError, match="depth"):
+        substrate_geometry(dvd)
+    g2 = substrate_geometry(load_substrate("dvd-polycarbonate", depth=1.2e-7))
     assert isinstance(g2, Grooved) and g2.depth == 1.2e-7 and g2.pitch == 7.4e-7
 
 
 def test_user_defined_substrates():
     s = load_substrate({"name": "glass", "gamma_sv": 0.060})
-    assert s.gamma_sv == 0.060 and s.gamma_sv_d is None and isinstance(s.geometry, Flat)
+    assert s.gamma_sv == 0.060 and s.gamma_sv_d is None and isinstance(substrate_geometry(s), Flat)
     s = load_substrate({"name": "mine", "gamma_sv": 0.042, "gamma_sv_d": 0.037})
     assert s.gamma_sv_p == pytest.approx(0.005, abs=1e-15)
     s = load_substrate({"name": "etched", "water_contact_angle_deg": 82.0, "geometry": "grooved",
                         "pitch": 2e-6, "depth": 3e-7, "profile": "rectangular", "ridge_width": 1e-6})
     assert s.gamma_sv == pytest.approx(load_substrate("polycarbonate").gamma_sv, rel=1e-12)
-    assert s.geometry == Grooved(2e-6, 3e-7, "rectangular", 1e-6)
+    assert substrate_geometry(s) == Grooved(2e-6, 3e-7, "rectangular", 1e-6)
     s = load_substrate({"name": "g", "gamma_sv": 0.03, "geometry": Grooved(1e-6, 1e-7)})
-    assert s.geometry == Grooved(1e-6, 1e-7)
+    assert substrate_geometry(s) == Grooved(1e-6, 1e-7)
     over = load_substrate("polycarbonate", gamma_sv=0.040)
     assert over.gamma_sv == 0.040 and over.gamma_sv_basis == "given"
     assert isinstance(over, Substrate) and load_substrate(over) == over

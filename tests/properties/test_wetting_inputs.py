@@ -1,4 +1,4 @@
-"""wetting_inputs: the property layer's hand-over to Scene.from_mixture."""
+"""wetting_inputs: the property layer's hand-over to mixwet.scenes.scene_from_mixture."""
 
 import numpy as np
 import pytest
@@ -10,11 +10,11 @@ from mixwet.properties.mixing import mixture_sigma
 from mixwet.properties.pure import get_compound
 from mixwet.properties.substrates import load_substrate
 from mixwet.properties.wetting_inputs import dispersive_fraction, wetting_inputs
-from mixwet.wetting.scene import Scene
+from mixwet.scenes import scene_from_mixture, substrate_geometry
 from mixwet.wetting.substrate import Flat, Grooved
 
 KEYS = {"surface_tension", "density", "contact_angle", "spreads", "gamma_sv", "gamma_sl",
-        "geometry", "label"}
+        "substrate", "label"}
 
 
 def test_scalar_contract_and_consistency():
@@ -29,7 +29,7 @@ def test_scalar_contract_and_consistency():
     assert d["gamma_sl"] == pytest.approx(gamma_sl_neumann(gsv, d["surface_tension"]), rel=1e-14)
     assert d["contact_angle"] == pytest.approx(young_contact_angle(gsv, d["gamma_sl"], d["surface_tension"]),
                                                abs=1e-10)
-    assert d["geometry"] == Flat() and "water-methanol" in d["label"] and "mole" in d["label"]
+    assert substrate_geometry(d["substrate"]) == Flat() and "water-methanol" in d["label"] and "mole" in d["label"]
 
 
 def test_pure_water_on_polycarbonate_gives_the_catalogue_angle_back():
@@ -47,7 +47,7 @@ def test_arrays_and_spreading():
     assert d["spreads"][-1] and d["contact_angle"][-1] == 0.0
     assert not d["spreads"][0] and d["contact_angle"][0] > 60
     assert np.all(d["contact_angle"][d["spreads"]] == 0.0)
-    g = d["geometry"]
+    g = substrate_geometry(d["substrate"])
     assert isinstance(g, Grooved) and g.pitch == 1.6e-6
 
 
@@ -81,7 +81,7 @@ def test_owrk_and_user_substrates():
 def test_ternary_and_scene():
     d = wetting_inputs("water-methanol-ethanol", [[0.2, 0.3, 0.5], [0.8, 0.1, 0.1]], 298.15, "ptfe")
     assert d["contact_angle"].shape == (2,)
-    sc = Scene.from_mixture("water-methanol", 0.9, 298.15, "polycarbonate")
+    sc = scene_from_mixture("water-methanol", 0.9, 298.15, "polycarbonate")
     assert not sc.spreads and 0 < sc.contact_angle < 90
 
 
@@ -101,9 +101,9 @@ def test_bad_input(kw):
 
 def test_unknown_depth_allowed_for_property_tables():
     d = wetting_inputs("methanol-water", 0.1, 298.15, "dvd-polycarbonate", require_geometry=False)
-    assert d["geometry"] is None and d["contact_angle"] > 0
+    assert "geometry" not in d and d["substrate"].depth is None and d["contact_angle"] > 0
     # same numbers as the flat polycarbonate row (same chemistry)
     flat = wetting_inputs("methanol-water", 0.1, 298.15, "polycarbonate")
     assert d["contact_angle"] == flat["contact_angle"]
     d2 = wetting_inputs("methanol-water", 0.1, 298.15, "dvd-polycarbonate:depth=120nm")
-    assert d2["geometry"].depth == pytest.approx(1.2e-7, rel=1e-15)
+    assert substrate_geometry(d2["substrate"]).depth == pytest.approx(1.2e-7, rel=1e-15)

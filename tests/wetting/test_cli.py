@@ -82,7 +82,6 @@ def test_angle_table_with_gamma_sv(capsys):
 
 
 def test_drop_from_mixture(capsys):
-    pytest.importorskip("mixwet.properties.wetting_inputs")
     rc, d = _json(capsys, ["drop", "--volume", "9uL", "--system", "methanol-ethanol", "--x", "0.21",
                            "--T", "298.15", "--substrate", "polycarbonate", "--format", "json"])
     assert rc == 0
@@ -100,7 +99,6 @@ def test_cap_with_gravity_is_not_converged_exit_1(capsys):
 
 
 def test_explicit_numbers_with_grooved_substrate_go_to_mesh(monkeypatch, capsys):
-    pytest.importorskip("mixwet.properties.substrates")
     import sys
     import types
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from mixwet.errors import InputError, MixwetError
+from mixwet.scenes import scene_from_mixture
 from mixwet.wetting.cap import cap_geometry
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.solve import solve, solve_many
@@ -142,11 +143,10 @@ def test_auto_picks_cap_for_a_small_drop_at_loose_tol():
 
 
 def test_from_mixture_scalar_and_array():
-    pytest.importorskip("mixwet.properties.wetting_inputs")
-    s = Scene.from_mixture("water-methanol", 0.9, 298.15, "polycarbonate", 9e-9)
+    s = scene_from_mixture("water-methanol", 0.9, 298.15, "polycarbonate", 9e-9)
     r = solve(s, tol=1e-6)
     assert r.converged and (r.spreads or r.base_diameter > 0)
-    arr = Scene.from_mixture("water-methanol", np.array([0.9, 1.0]), 298.15, "polycarbonate", 9e-9)
+    arr = scene_from_mixture("water-methanol", np.array([0.9, 1.0]), 298.15, "polycarbonate", 9e-9)
     df = solve(arr, tol=1e-6)
     assert len(df) == 2 and df["converged"].all()
 

@@ -85,6 +85,11 @@ def _wall_and_start(scene, L, delta):
                      "solve_mesh and the effective model; Evolver export takes Flat or Striped)")
 
 
+# public name for the Evolver export (mixwet.io.evolver), until the wall terms move to
+# the mesh problem a substrate builds
+wall_and_start = _wall_and_start
+
+
 def _start_profile(theta0, bond, kind):
     """Dense (r, z) profile from the apex for the initial mesh: the spherical cap, or the
     axisymmetric Young-Laplace drop at the same Bond number (scaled units, V = 1)."""

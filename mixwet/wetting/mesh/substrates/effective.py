@@ -54,6 +54,7 @@ import math
 import numpy as np
 
 from ....errors import ConvergenceError, InputError
+from ...result import wicking_result
 from ..wall import striped_wall
 
 __all__ = ["groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
@@ -122,21 +123,6 @@ def wicks(scene) -> bool:
     """
     c = scene.substrate.roughness * math.cos(math.radians(float(scene.contact_angle)))
     return c >= 1.0
-
-
-def wicking_result(scene):
-    """The "spreads" DropResult (tier "none") for a scene whose grooves wick (see wicks)."""
-    from ...solve import spreads_result
-
-    sub = scene.substrate
-    th = float(scene.contact_angle)
-    c = sub.roughness * math.cos(math.radians(th))
-    reason = (f"complete Wenzel wetting (hemiwicking): roughness r = {sub.roughness:.4g} times "
-              f"cos(theta_Y = {th:.4g} deg) = {c:.4g} >= 1, so the grooves wick the liquid and "
-              "it spreads along them into a film (no finite drop)")
-    return spreads_result(scene).replace(
-        reason=reason, extra={"grooves": "effective", "roughness": sub.roughness,
-                              "r_cos_theta_y": c, "pinning": "none (wicking)"})
 
 
 def band_wall(scene, b, L):
