@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from mixwet.errors import InputError
-from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stretched_start
+from mixwet.wetting.mesh.build import build_from_profile, cap_profile
 from mixwet.wetting.mesh.measure import mesh_quality
 from mixwet.wetting.mesh.quality import equiangulate, quality_report, triangle_quality
 from mixwet.wetting.mesh.solver import solve_mesh
@@ -39,8 +39,7 @@ def _volume(X, T):
 def test_stretched_start_geometry():
     r, z, _ = cap_profile(60.0)
     round_ = build_from_profile(r, z, 16)
-    with stretched_start(2.0):
-        m = build_from_profile(r, z, 16)
+    m = build_from_profile(r, z, 16, stretch=2.0)
     # the map (2x, y/2, z) keeps the enclosed volume (closed by the flat base); the
     # discrete meshes differ only by the re-spaced ring angles: O(h^2), n = 16 -> < 1 %
     assert abs(_volume(m.X, m.T) / _volume(round_.X, round_.T) - 1) < 1e-2
@@ -48,8 +47,7 @@ def test_stretched_start_geometry():
     assert P[:, 0].max() / P[:, 1].max() == pytest.approx(4.0, rel=1e-12)
     # equal arcs on the contact line: the chords of equal arcs differ by the chord deficit
     # (kappa h)^2 / 24, largest at the ends (1.5 % measured at n = 16, ~0.4 % at n = 32)
-    with stretched_start(2.0):
-        P32 = build_from_profile(r, z, 32).X[-192:]
+    P32 = build_from_profile(r, z, 32, stretch=2.0).X[-192:]
     arcs = np.linalg.norm(np.roll(P32, -1, 0) - P32, axis=1)
     assert arcs.max() / arcs.min() < 1.01
     # move directions of the line: horizontal unit outward normals of the ellipse
@@ -63,8 +61,8 @@ def test_stretched_start_geometry():
 
 
 def test_stretched_start_rejects_shrink():
-    with pytest.raises(InputError), stretched_start(0.5):
-        pass
+    with pytest.raises(InputError, match="stretch"):
+        build_from_profile(*cap_profile(60.0)[:2], 8, stretch=0.5)
 
 
 @pytest.mark.parametrize("frac", [0.45, 0.35])
@@ -80,8 +78,8 @@ def test_rivulet_band_solves_valid_mesh(frac):
     th_w = math.degrees(math.acos(_wenzel_cos(SCENE)))
     a_w = cap_radius(SCENE.volume, th_w) * math.sin(math.radians(th_w))
     b = frac * a_w
-    with stretched_start(start_stretch_for_band(b, a_w)):
-        r = solve_mesh(SCENE, 1e-3, rings=8, _wall=(band_wall(SCENE, b, L), th_w, {}))
+    st = start_stretch_for_band(b, a_w)
+    r = solve_mesh(SCENE, 1e-3, rings=8, _wall=(band_wall(SCENE, b, L), th_w, {"start_stretch": st}))
     q = r.extra["quality"]
     assert q["inverted"] == 0 and q["min_quality"] > 0.5
     rep = quality_report(*r.mesh)
@@ -147,16 +145,9 @@ def test_equiangulation_of_stretched_start(stretch):
     oriented triangulation of the same disk, and better triangles. Bound: min quality 0.6,
     min angle 30 deg (measured 0.72/35.5 deg at 1.5 and 0.69/34.6 deg at 2.0 on 16 rings;
     the unflipped meshes: 0.16/14.3 deg and 0.06/8.1 deg)."""
-    from mixwet.wetting.mesh import build
-
     r, z, _ = cap_profile(45.0)
-    with stretched_start(stretch):
-        m = build_from_profile(r, z, 16)
-        tok = build._EQUIANGULATE.set(False)
-        try:
-            raw = build_from_profile(r, z, 16)
-        finally:
-            build._EQUIANGULATE.reset(tok)
+    m = build_from_profile(r, z, 16, stretch=stretch)
+    raw = build_from_profile(r, z, 16, stretch=stretch, equiangulate=False)
     assert np.array_equal(m.X, raw.X) and np.array_equal(m.line, raw.line)
     assert len(m.T) == len(raw.T)
     # same boundary: edges used once are exactly the contact-line edges, in both meshes

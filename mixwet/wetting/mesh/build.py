@@ -18,23 +18,16 @@ which removes the tangential null space of the area Hessian.
 
 from __future__ import annotations
 
-import contextlib
-import contextvars
 import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RingMesh", "ProfileTable", "profile_table", "cap_table", "ring_counts",
-           "build_from_profile",
-           "cap_profile", "stitch", "stretched_start", "start_stretch"]
+from ..._validate import in_range
 
-# Footprint stretch of the start meshes built by build_from_profile in this context (1 =
-# round). Set by :func:`stretched_start` around a solve (the effective groove model, whose
-# rivulet-like drops a round start cannot reach): the solver's call signature stays as is.
-_STRETCH = contextvars.ContextVar("mixwet_mesh_start_stretch", default=1.0)
-_EQUIANGULATE = contextvars.ContextVar("mixwet_mesh_start_flips", default=True)
+__all__ = ["RingMesh", "ProfileTable", "profile_table", "cap_table", "ring_counts",
+           "build_from_profile", "cap_profile", "cap_radius", "stitch"]
 
 
 @dataclass(frozen=True)
@@ -147,52 +140,6 @@ def _line_angle(tr, tz):
     return math.atan2(-tz, tr)
 
 
-def start_stretch() -> float:
-    """Footprint stretch [-] that build_from_profile applies in the current context."""
-    return float(_STRETCH.get())
-
-
-@contextlib.contextmanager
-def stretched_start(stretch: float):
-    """Context in which build_from_profile builds elliptic start meshes.
-
-    The round mesh is mapped by (x, y, z) -> (stretch x, y / stretch, z), which keeps the
-    volume and the height, so a cap of base radius a becomes an elliptic drop of semi-axes
-    stretch a (along x, the grooves) and a / stretch (across). The move directions are
-    mapped as normals (inverse transpose, renormalised): the outward normal of the
-    stretched surface at the apex, the outward normal of the ellipse at the contact line.
-    The ring angles are re-spaced so that each ring is divided into arcs of equal length
-    (an affine map alone packs the contact-line vertices at the ends and leaves the long
-    sides with arcs ``stretch^2`` times longer), and the stretched zipper's slivers are
-    removed by Lawson edge flips (:func:`.quality.equiangulate`; the vertices, rings and
-    contact line are unchanged): min quality 0.16 -> 0.72 at stretch 1.5, 0.06 -> 0.69 at
-    2.0 (16 rings). Round meshes (stretch 1) are not flipped: their self-similar ring
-    family is what the Richardson extrapolation is calibrated on.
-
-    Parameters
-    ----------
-    stretch : float
-        Semi-axis ratio along / across is stretch^2 [-], >= 1.
-
-    Examples
-    --------
-    >>> r, z, _ = cap_profile(60.0)
-    >>> with stretched_start(2.0):
-    ...     m = build_from_profile(r, z, 8)
-    >>> P = m.X[m.line]
-    >>> round(float(P[:, 0].max() / P[:, 1].max()), 6)
-    4.0
-    """
-    from ..._validate import in_range
-
-    stretch = float(in_range("stretch", stretch, 1.0, 100.0))
-    token = _STRETCH.set(stretch)
-    try:
-        yield stretch
-    finally:
-        _STRETCH.reset(token)
-
-
 def _equal_arc_angle(phi: np.ndarray, ax: float, ay: float) -> np.ndarray:
     """Eccentric anomaly t(phi) that divides the ellipse (ax cos t, ay sin t) into arcs of
     length proportional to phi (phi in [0, 2 pi)), by inverting the tabulated arc length."""
@@ -262,10 +209,24 @@ def _ring_topology(m: tuple) -> tuple:
 
 
 def build_from_profile(r: np.ndarray, z: np.ndarray, n: int,
-                       table: ProfileTable | None = None) -> RingMesh:
+                       table: ProfileTable | None = None, *, stretch: float = 1.0,
+                       equiangulate: bool = True) -> RingMesh:
     """Ring mesh with ``n`` rings on the axisymmetric profile (r, z), apex first.
 
-    In a :func:`stretched_start` context the mesh is elliptic (see there).
+    With ``stretch`` > 1 the start mesh is elliptic (the effective groove model, whose
+    rivulet-like drops a round start cannot reach): the round mesh is mapped by
+    (x, y, z) -> (stretch x, y / stretch, z), which keeps the volume and the height, so a
+    cap of base radius a becomes an elliptic drop of semi-axes stretch a (along x, the
+    grooves) and a / stretch (across). The move directions are mapped as normals (inverse
+    transpose, renormalised): the outward normal of the stretched surface at the apex,
+    the outward normal of the ellipse at the contact line. The ring angles are re-spaced
+    so that each ring is divided into arcs of equal length (an affine map alone packs the
+    contact-line vertices at the ends and leaves the long sides with arcs ``stretch^2``
+    times longer), and the stretched zipper's slivers are removed by Lawson edge flips
+    (:func:`.quality.equiangulate`; the vertices, rings and contact line are unchanged):
+    min quality 0.16 -> 0.72 at stretch 1.5, 0.06 -> 0.69 at 2.0 (16 rings). Round meshes
+    (stretch 1) are not flipped: their self-similar ring family is what the Richardson
+    extrapolation is calibrated on.
 
     Parameters
     ----------
@@ -275,6 +236,19 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int,
         Number of rings (the contact line is ring n), >= 2.
     table : ProfileTable, optional
         ``profile_table(r, z)``, when the caller builds several resolutions on one profile.
+    stretch : float
+        Footprint stretch [-], 1 <= stretch <= 100: semi-axis ratio along / across is
+        stretch^2. Default 1 (round).
+    equiangulate : bool
+        Flip the slivers of a stretched mesh (default); False keeps the raw zipper.
+
+    Examples
+    --------
+    >>> r, z, _ = cap_profile(60.0)
+    >>> m = build_from_profile(r, z, 8, stretch=2.0)
+    >>> P = m.X[m.line]
+    >>> round(float(P[:, 0].max() / P[:, 1].max()), 6)
+    4.0
     """
     pt = profile_table(r, z) if table is None else table
     s, r, z = pt.s, pt.r, pt.z
@@ -302,7 +276,7 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int,
     start, ring, j, T = _ring_topology(tuple(int(v) for v in m))
     phi = 2 * np.pi * j / m[ring]
     c, si = np.cos(phi), np.sin(phi)
-    a = start_stretch()
+    a = 1.0 if stretch == 1.0 else float(in_range("stretch", stretch, 1.0, 100.0))
     if a != 1.0:
         t = _equal_arc_angle(phi, a, 1.0 / a)
         ct, st = np.cos(t), np.sin(t)
@@ -313,7 +287,7 @@ def build_from_profile(r: np.ndarray, z: np.ndarray, n: int,
         X = np.stack([rk[ring] * c, rk[ring] * si, zk[ring]], 1)
         D = np.stack([nr[ring] * c, nr[ring] * si, nz[ring]], 1)
     T = T.copy()
-    if a != 1.0 and _EQUIANGULATE.get():
+    if a != 1.0 and equiangulate:
         # the stretched zipper leaves slivers (min quality 0.1 at stretch 1.75): Lawson
         # flips on the start surface (measured: min quality 0.71, min angle 35 deg)
         from .quality import equiangulate

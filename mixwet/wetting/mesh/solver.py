@@ -120,7 +120,8 @@ def _level(scene_d, n, theta0, seeds=(), force=False, coarse=None):
 
         m = build_graded(r, z, n, grading_eps(r, z, n, scene_d["line_factor"]))
     else:
-        m = build_from_profile(r, z, n, table=scene_d.get("table"))
+        m = build_from_profile(r, z, n, table=scene_d.get("table"),
+                               stretch=scene_d.get("stretch", 1.0))
     if scene_d.get("y0"):   # centre the drop on a stripe: the symmetric position
         m.X[:, 1] += scene_d["y0"]
     groove = scene_d.get("groove")
@@ -436,6 +437,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
                "isotropic": isinstance(scene.substrate, Flat) or (
                    isinstance(scene.substrate, Grooved) and scene.substrate.depth == 0.0),
                "maxiter": int(maxiter), "line_factor": line_factor,
+               "stretch": float(wextra.get("start_stretch", 1.0)),
                "state": {"scene": scene, "volume": float(scene.volume)}}
     bond = scene_d["bond"]
     kind = "axisym" if (bond > 2.0 or theta0 > 150.0) else "cap"

@@ -189,11 +189,9 @@ def start_stretch_for_band(b: float, a_w: float) -> float:
 
 def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
-    from an elliptic start mesh (:func:`..build.stretched_start`) when it is narrow; if one
-    start fails, stretches 8 % lower and higher and then the round start are tried before
-    the ConvergenceError is passed on."""
-    from ..build import stretched_start
-
+    from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`, handed over as ``start_stretch``)
+    when it is narrow; if one start fails, stretches 8 % lower and higher and then the
+    round start are tried before the ConvergenceError is passed on."""
     a = start_stretch_for_band(b, a_w)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
@@ -201,8 +199,7 @@ def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
     for i, st in enumerate(starts):
         try:
-            with stretched_start(st):
-                return solve(scene, tol, (wall, th_w, {}), **options)
+            return solve(scene, tol, (wall, th_w, {"start_stretch": st}), **options)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
