@@ -22,7 +22,7 @@ import numpy as np
 
 from .._validate import in_range
 
-__all__ = ["cap_geometry", "cap_from_base", "cap_profile", "solve_cap", "cap_angle_from_base"]
+__all__ = ["cap_geometry", "cap_from_base", "cap_outline", "solve_cap", "cap_angle_from_base"]
 
 
 def _t(theta_deg):
@@ -135,8 +135,10 @@ def cap_angle_from_base(volume, base_radius):
     return float(th) if np.ndim(th) == 0 else th
 
 
-def cap_profile(base_radius, theta_deg, n: int = 201) -> np.ndarray:
-    """(n, 2) profile (r, z) [m] of a spherical cap from the contact line (z = 0) to the apex.
+def cap_outline(base_radius, theta_deg, n: int = 201) -> np.ndarray:
+    """(n, 2) outline (r, z) [m] of a spherical cap from the contact line (z = 0) to the apex,
+    the ``profile`` of a cap result (the mesh tier's dense start profile, apex first, is
+    :func:`mixwet.wetting.mesh.build.cap_profile`).
 
     Parameters
     ----------
@@ -146,6 +148,12 @@ def cap_profile(base_radius, theta_deg, n: int = 201) -> np.ndarray:
         Contact angle [deg].
     n : int
         Number of points, >= 2.
+
+    Examples
+    --------
+    >>> p = cap_outline(1.0, 90.0, 5)      # hemisphere of radius 1
+    >>> p[0].tolist(), [round(v, 12) for v in p[-1]]
+    ([1.0, 0.0], [0.0, 1.0])
     """
     a = float(base_radius)
     t = math.tan(math.radians(float(theta_deg)) / 2.0)
@@ -206,7 +214,7 @@ def solve_cap(scene, tol=None, *, n_profile: int = 201):
     err = math.inf if gravity_on else 4e-16
     profile = None
     if not batch:
-        profile = cap_profile(float(g["base_radius"]), float(scene.contact_angle), n_profile)
+        profile = cap_outline(float(g["base_radius"]), float(scene.contact_angle), n_profile)
     theta = np.asarray(scene.contact_angle, dtype=float) * np.ones_like(g["base_radius"])
     return DropResult(
         base_radius=conv(g["base_radius"]), base_diameter=conv(g["base_diameter"]),

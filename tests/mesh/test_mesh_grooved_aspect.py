@@ -14,8 +14,7 @@ import pytest
 
 from mixwet.errors import InputError
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile
-from mixwet.wetting.mesh.measure import mesh_quality
-from mixwet.wetting.mesh.quality import equiangulate, quality_report, triangle_quality
+from mixwet.wetting.mesh.quality import equiangulate, mesh_quality, triangle_quality
 from mixwet.wetting.mesh.solver import solve_mesh
 from mixwet.wetting.mesh.substrates.effective import (
     band_wall,
@@ -82,7 +81,7 @@ def test_rivulet_band_solves_valid_mesh(frac):
     r = solve_mesh(SCENE, 1e-3, rings=8, _wall=(band_wall(SCENE, b, L), th_w, {"start_stretch": st}))
     q = r.extra["quality"]
     assert q["inverted"] == 0 and q["min_quality"] > 0.5
-    rep = quality_report(*r.mesh)
+    rep = mesh_quality(*r.mesh)
     assert rep["degenerate"] == 0 and rep["min_angle_deg"] > 20.0   # measured 29.4, 28.1
     assert r.aspect_ratio > 3.0
     assert r.extra["volume_error"] < 1e-10
@@ -164,7 +163,7 @@ def test_equiangulation_of_stretched_start(stretch):
         return 0.5 * np.cross(b - a, c - a)[:, 2]
     assert np.all(proj_area(m.T) > 0)
     assert proj_area(m.T).sum() == pytest.approx(proj_area(raw.T).sum(), rel=1e-12)
-    rep = quality_report(m.X, m.T, m.D)
+    rep = mesh_quality(m.X, m.T, m.D)
     assert rep["inverted"] == 0 and rep["degenerate"] == 0
     assert rep["min_quality"] > 0.6 and rep["min_angle_deg"] > 30.0
     assert rep["min_quality"] > 3 * triangle_quality(raw.X, raw.T).min()

@@ -1,4 +1,4 @@
-"""Mesh-quality maintenance of converged levels (remesh.py) and the robust band search of the
+"""Mesh-quality maintenance of converged levels (maintenance.py) and the robust band search of the
 effective groove model (effective._edge_search).
 
 Scenes: a drop (theta_Y 70 deg) centred on a non-wetting stripe (170 deg, width 1, period 2)
@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from mixwet.errors import ConvergenceError
-from mixwet.wetting.mesh import remesh, solver
+from mixwet.wetting.mesh import maintenance, solver
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stitch
-from mixwet.wetting.mesh.quality import quality_report
+from mixwet.wetting.mesh.quality import mesh_quality
 from mixwet.wetting.mesh.solver import solve_mesh
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Flat, Striped
@@ -60,16 +60,16 @@ def test_deformed_levels_are_maintained(sc, rings, monkeypatch):
     reps = r.extra["mesh_maintenance"]
     assert all(m["rebuilt"] for m in reps)           # one family for the extrapolation
     for m in reps:
-        assert m["min_quality_after"] >= remesh.Q_MIN
+        assert m["min_quality_after"] >= maintenance.Q_MIN
         assert m["newton_iterations"] > 0 and m["flips"] > 0
     X, T = r.mesh
-    rep = quality_report(X, T)
-    assert rep["min_quality"] >= remesh.Q_MIN and rep["degenerate"] == 0
+    rep = mesh_quality(X, T)
+    assert rep["min_quality"] >= maintenance.Q_MIN and rep["degenerate"] == 0
     assert r.extra["quality"]["inverted"] == 0 and abs(r.volume - 1.0) < 1e-10
     # without maintenance the same scene ends well below the threshold (measured 0.063, 0.10)
     _without_maintenance(monkeypatch)
     o = solve_mesh(sc, rings=rings)
-    assert o.extra["quality"]["min_quality"] < 0.5 * remesh.Q_MIN
+    assert o.extra["quality"]["min_quality"] < 0.5 * maintenance.Q_MIN
     # the answer moves by less than the two error estimates together (both estimate the
     # distance to the same continuum solution; measured: energy 0.55 % and 0.12 %)
     tol = r.error_estimate + o.error_estimate
@@ -105,7 +105,7 @@ def test_stitch_angles_matches_ring_stitch():
     for m0, m1 in [(1, 6), (6, 12), (12, 18), (7, 9)]:
         a0 = 2 * np.pi * np.arange(m0) / m0
         a1 = 2 * np.pi * np.arange(m1) / m1
-        assert np.array_equal(remesh.stitch_angles(3, a0, 3 + m0, a1), stitch(3, m0, 3 + m0, m1))
+        assert np.array_equal(maintenance.stitch_angles(3, a0, 3 + m0, a1), stitch(3, m0, 3 + m0, m1))
 
 
 def test_redistribute_keeps_the_contact_line_on_the_substrate():
@@ -114,7 +114,7 @@ def test_redistribute_keeps_the_contact_line_on_the_substrate():
     X = m.X.copy()
     X[m.line, 0] *= 1.5           # an elongated line, as a wetting stripe leaves it
     ph = np.arctan2(m.uv[:, 1], m.uv[:, 0]) % (2 * np.pi)
-    Xn, Dn, phn = remesh.redistribute(X, m.D, m.ring_start, ph)
+    Xn, Dn, phn = maintenance.redistribute(X, m.D, m.ring_start, ph)
     assert np.all(Xn[m.line, 2] == 0.0) and np.all(Dn[m.line, 2] == 0.0)
     assert np.allclose(np.linalg.norm(Dn, axis=1), 1.0, atol=1e-12)
     for k in range(1, len(m.ring_start) - 1):      # angles increase along every ring

@@ -78,7 +78,7 @@ def test_cap_from_base_inverts_geometry():
     assert float(g2["base_radius"]) == pytest.approx(1e-3, rel=1e-14)
 
 
-def test_cap_profile_ends_and_sphere():
+def test_cap_outline_ends_and_sphere():
     r = solve_cap(Scene(volume=1e-9, surface_tension=0.07, contact_angle=120.0))
     p = r.profile
     assert p[0, 0] == pytest.approx(r.base_radius) and p[0, 1] == 0.0

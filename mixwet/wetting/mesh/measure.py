@@ -1,4 +1,5 @@
-"""Measurements on a solved mesh: sections, footprint extents, apparent angles, quality."""
+"""Measurements on a solved mesh: sections, footprint extents, apparent angles (the mesh
+quality is :func:`.quality.mesh_quality`, re-exported here)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import math
 import numpy as np
 
 from .geometry import cross
+from .quality import mesh_quality
 
 __all__ = ["edges", "section", "side_view", "mesh_quality"]
 
@@ -55,31 +57,6 @@ def side_view(X: np.ndarray, E: np.ndarray, axis: int, centre: np.ndarray, npts:
         coef = np.linalg.lstsq(A, hs[o], rcond=None)[0]
         angles.append(90.0 + math.degrees(math.atan(coef[1])))
     return ends[0] + ends[1], 0.5 * (angles[0] + angles[1])
-
-
-def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray) -> dict:
-    """Triangle validity: inverted count (normal against the move field), min and mean
-    quality and the smallest interior angle [deg].
-
-    Quality is 2 r_in / r_circ (1 for equilateral, 0 for degenerate).
-    """
-    a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
-    n = np.cross(b - a, c - a)
-    dref = D[T].sum(1)
-    inverted = int(np.sum(np.einsum("mk,mk->m", n, dref) <= 0))
-    la = np.linalg.norm(b - c, axis=1)
-    lb = np.linalg.norm(c - a, axis=1)
-    lc = np.linalg.norm(a - b, axis=1)
-    area2 = np.linalg.norm(n, axis=1)
-    s = 0.5 * (la + lb + lc)
-    # r_in = A / s, r_circ = la lb lc / (4 A)  ->  2 r_in / r_circ = 8 A^2 / (s la lb lc)
-    q = 2.0 * area2 ** 2 / (s * la * lb * lc)
-    # smallest angle: opposite the shortest edge (law of cosines on the sorted lengths)
-    e = np.sort(np.stack([la, lb, lc], 1), 1)
-    cmin = (e[:, 1] ** 2 + e[:, 2] ** 2 - e[:, 0] ** 2) / (2.0 * e[:, 1] * e[:, 2])
-    amin = float(np.degrees(np.arccos(np.clip(cmin, -1.0, 1.0))).min())
-    return {"inverted": inverted, "min_quality": float(q.min()), "mean_quality": float(q.mean()),
-            "min_angle_deg": amin, "triangles": len(T), "vertices": len(X)}
 
 
 def _lsq(A, b):

@@ -84,7 +84,10 @@ class DropProblem:
         D[self.line, 2] = self.groove.df(X[self.line, 1]) * D[self.line, 1]
         return D[self.T]
 
-    def _sub(self, X, field, hessian=False):
+    def _line_integral(self, X, field, hessian=False):
+        """Contact-line integral -loop W(y) dx (:func:`.wall.wall_terms`) of ``field`` at
+        positions X: on grooves, the wetted substrate's share of the volume and of
+        int z dV (:mod:`.substrates.grooves`)."""
         return wall_terms(X[self.line, :2], field, hessian)
 
     def volume_only(self, s):
@@ -92,14 +95,14 @@ class DropProblem:
         a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
         V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
         if self.groove is not None:
-            V += self._sub(X, self.groove.volume)[0]
+            V += self._line_integral(X, self.groove.volume)[0]
         return V
 
     def volume(self, s, grad=False):
         X = self.positions(s)
         V, gV, _ = volume_s(X, self.T, self.dirs(X), hessian=False)
         if self.groove is not None:
-            Vs, gs_, _ = self._sub(X, self.groove.volume)
+            Vs, gs_, _ = self._line_integral(X, self.groove.volume)
             V += Vs
         if grad:
             g = np.bincount(self.T.ravel(), weights=gV.ravel(), minlength=self.N)
@@ -123,8 +126,8 @@ class DropProblem:
         Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
         V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
         if self.groove is not None:
-            V += self._sub(X, self.groove.volume)[0]
-            Z += self._sub(X, self.groove.gravity)[0]
+            V += self._line_integral(X, self.groove.volume)[0]
+            Z += self._line_integral(X, self.groove.gravity)[0]
         return dict(A=A, Asl=Asl, Z=Z, Ew=Ew, V=V, E=A + self.bond * Z + Ew)
 
     def energy(self, s):
@@ -138,7 +141,7 @@ class DropProblem:
             S = z.sum(1)
             E += self.bond * (n[:, 2] * 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)).sum() / 24.0
             if self.groove is not None:
-                E += self.bond * self._sub(X, self.groove.gravity)[0]
+                E += self.bond * self._line_integral(X, self.groove.gravity)[0]
         return E + wall_terms(X[self.line, :2], self.wall, hessian=False)[0]
 
     def evaluate(self, s, p=0.0, hessian=True):
@@ -255,10 +258,10 @@ class DropProblem:
         Ew, gw, Hw = wall_terms(X[self.line, :2], self.wall, hessian)
         E = E + Ew
         if self.groove is not None:
-            Vs, gVl, HVl = self._sub(X, self.groove.volume, hessian)
+            Vs, gVl, HVl = self._line_integral(X, self.groove.volume, hessian)
             V = V + Vs
             if self.bond:
-                Zs, gZl, HZl = self._sub(X, self.groove.gravity, hessian)
+                Zs, gZl, HZl = self._line_integral(X, self.groove.gravity, hessian)
                 E = E + self.bond * Zs
                 gw = gw + self.bond * gZl
                 if hessian:

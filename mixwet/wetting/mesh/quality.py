@@ -1,7 +1,8 @@
 """Triangle quality and equiangulation (Lawson edge flips) of drop meshes.
 
-Quality of a triangle is 2 r_in / r_circ (1 for equilateral, 0 for degenerate), the measure
-:func:`.measure.mesh_quality` reports. Equiangulation flips an interior edge when the
+Quality of a triangle is 2 r_in / r_circ (1 for equilateral, 0 for degenerate);
+:func:`mesh_quality` reports it with the smallest angle and the inverted triangles, for the
+solver's validity check and the maintenance of :mod:`.maintenance`. Equiangulation flips an interior edge when the
 smallest angle of its two triangles grows by the flip (the max-min angle rule, which in
 the plane is the Delaunay criterion) and both new triangles keep the orientation of the
 old pair; boundary (contact-line) edges are never flipped, and the vertices do not move,
@@ -13,7 +14,24 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["triangle_quality", "triangle_min_angle_deg", "equiangulate", "quality_report"]
+__all__ = ["triangle_quality", "triangle_min_angle_deg", "equiangulate", "mesh_quality"]
+
+
+def _lengths_and_normals(X, T):
+    a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
+    la = np.linalg.norm(b - c, axis=1)
+    lb = np.linalg.norm(c - a, axis=1)
+    lc = np.linalg.norm(a - b, axis=1)
+    return la, lb, lc, np.cross(b - a, c - a)
+
+
+def _quality(la, lb, lc, area2):
+    # r_in = A / s, r_circ = la lb lc / (4 A)  ->  2 r_in / r_circ = 8 A^2 / (s la lb lc);
+    # a triangle with a zero-length edge counts as degenerate (0), not NaN
+    s = 0.5 * (la + lb + lc)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        q = 2.0 * area2 ** 2 / (s * la * lb * lc)
+    return np.where(np.isfinite(q), q, 0.0)
 
 
 def triangle_quality(X: np.ndarray, T: np.ndarray) -> np.ndarray:
@@ -25,15 +43,52 @@ def triangle_quality(X: np.ndarray, T: np.ndarray) -> np.ndarray:
     >>> round(float(triangle_quality(X, np.array([[0, 1, 2]]))[0]), 12)
     1.0
     """
-    a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
-    la = np.linalg.norm(b - c, axis=1)
-    lb = np.linalg.norm(c - a, axis=1)
-    lc = np.linalg.norm(a - b, axis=1)
-    area2 = np.linalg.norm(np.cross(b - a, c - a), axis=1)
-    s = 0.5 * (la + lb + lc)
+    la, lb, lc, n = _lengths_and_normals(X, T)
+    return _quality(la, lb, lc, np.linalg.norm(n, axis=1))
+
+
+def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray | None = None) -> dict:
+    """Triangle validity and shape of a mesh.
+
+    Parameters
+    ----------
+    X : ndarray (N, 3)
+        Vertex positions [length].
+    T : ndarray (M, 3)
+        Triangles.
+    D : ndarray (N, 3), optional
+        Move directions (:mod:`.build`); a triangle is inverted when its normal points
+        against the summed direction of its corners. Without D nothing counts as inverted.
+
+    Returns
+    -------
+    dict
+        ``inverted`` (count), ``min_quality`` and ``mean_quality`` (2 r_in / r_circ [-]),
+        ``min_angle_deg`` (smallest interior angle [deg], law of cosines opposite the
+        shortest edge), ``degenerate`` (count of quality below 1e-3), ``triangles``,
+        ``vertices``.
+
+    Examples
+    --------
+    >>> X = np.array([[0, 0, 0], [1, 0, 0], [0.5, 3 ** 0.5 / 2, 0]], float)
+    >>> q = mesh_quality(X, np.array([[0, 1, 2]]), np.tile([0.0, 0.0, 1.0], (3, 1)))
+    >>> q["inverted"], round(q["min_quality"], 12), round(q["min_angle_deg"], 9)
+    (0, 1.0, 60.0)
+    """
+    la, lb, lc, n = _lengths_and_normals(X, T)
+    inverted = 0
+    if D is not None:
+        inverted = int(np.sum(np.einsum("mk,mk->m", n, D[T].sum(1)) <= 0))
+    q = _quality(la, lb, lc, np.linalg.norm(n, axis=1))
+    # smallest angle: opposite the shortest edge (law of cosines on the sorted lengths)
+    e = np.sort(np.stack([la, lb, lc], 1), 1)
     with np.errstate(divide="ignore", invalid="ignore"):
-        q = 2.0 * area2 ** 2 / (s * la * lb * lc)
-    return np.where(np.isfinite(q), q, 0.0)
+        cmin = (e[:, 1] ** 2 + e[:, 2] ** 2 - e[:, 0] ** 2) / (2.0 * e[:, 1] * e[:, 2])
+    cmin = np.where(np.isfinite(cmin), cmin, 1.0)
+    amin = float(np.degrees(np.arccos(np.clip(cmin, -1.0, 1.0))).min())
+    return {"inverted": inverted, "min_quality": float(q.min()), "mean_quality": float(q.mean()),
+            "min_angle_deg": amin, "degenerate": int(np.sum(q < 1e-3)), "triangles": len(T),
+            "vertices": len(X)}
 
 
 def _angles(X, T):
@@ -140,16 +195,3 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         T[t2[take]] = n2[take]
         flips += len(take)
     return T, flips
-
-
-def quality_report(X: np.ndarray, T: np.ndarray, D: np.ndarray | None = None) -> dict:
-    """Minimum and mean quality [-], minimum angle [deg], and counts of degenerate
-    (quality below 1e-3) and inverted triangles (normal against the summed move direction
-    of its corners, when D is given)."""
-    q = triangle_quality(X, T)
-    inv = 0
-    if D is not None:
-        inv = int(np.sum(np.einsum("mk,mk->m", _normals(X, T), D[T].sum(1)) <= 0))
-    return {"min_quality": float(q.min()), "mean_quality": float(q.mean()),
-            "min_angle_deg": float(triangle_min_angle_deg(X, T).min()),
-            "degenerate": int(np.sum(q < 1e-3)), "inverted": inv}

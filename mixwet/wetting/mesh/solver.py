@@ -3,7 +3,7 @@
 Pipeline: scale the scene (length V^(1/3), tension gamma_lv) -> build ring meshes on the
 spherical cap at two or three resolutions n0 = n1/2, n1, n2 = 2 n1 -> Newton-KKT minimum
 at exact volume on each (the coarser solution seeds the finer) -> quality maintenance of
-levels the solution has deformed (:mod:`.remesh`) -> measure -> Richardson
+levels the solution has deformed (:mod:`.maintenance`) -> measure -> Richardson
 extrapolation of every scalar output with the h^2 law of linear elements -> error
 estimate from the change of the extrapolated value between level pairs.
 """
@@ -20,9 +20,9 @@ from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Flat, Grooved, Striped
 from .build import build_from_profile, cap_profile, cap_table, profile_table
+from .maintenance import maintain_quality
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
-from .remesh import maintain_quality
 from .wall import striped_wall, uniform_wall
 
 __all__ = ["solve_mesh", "rings_for_tol"]
@@ -365,7 +365,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         the ring-averaged (r, z) [m] from the contact line to the apex; ``extra`` holds
         the per-level values, the contact line ``contact_line`` (m, 3) [m], the mesh
         quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
-        angle before / after, see :func:`.remesh.maintain_quality`) and the Newton residual
+        angle before / after, see :func:`.maintenance.maintain_quality`) and the Newton residual
         history.
 
     Raises

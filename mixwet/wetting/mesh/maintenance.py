@@ -35,8 +35,7 @@ import dataclasses
 import numpy as np
 
 from ...errors import ConvergenceError
-from .measure import mesh_quality
-from .quality import equiangulate
+from .quality import equiangulate, mesh_quality
 
 __all__ = ["Q_MIN", "maintain_quality", "redistribute"]
 
@@ -214,10 +213,6 @@ def _eval_at(table, F, F0, rings, ang):
     return out
 
 
-def _report(X, T, D):
-    return mesh_quality(X, T, D)      # min quality and min angle
-
-
 def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q_min=Q_MIN,
                      before=None):
     """Keep a converged level's mesh well shaped (see the module text).
@@ -253,7 +248,7 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
     """
     X = prob.positions(s)
     if before is None:
-        before = _report(X, mesh.T, mesh.D)
+        before = mesh_quality(X, mesh.T, mesh.D)
     rep = {"rebuilt": False, "rebuilds": 0, "failed_rebuilds": 0, "flips": 0, "flip_rounds": 0, "newton_iterations": 0,
            "min_quality_before": before["min_quality"],
            "min_angle_before_deg": before["min_angle_deg"]}
@@ -303,7 +298,7 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
             its, fb, nf = its + inf1["iterations"], fb + inf1["fallbacks"], nf + inf1.get("factorisations", 0)
             hist += inf1["history"]
         X = pr.positions(s1)
-        q = _report(X, Tf, Dn)
+        q = mesh_quality(X, Tf, Dn)
         if best is None or (q["inverted"], -q["min_quality"]) < (best[0]["inverted"],
                                                                  -best[0]["min_quality"]):
             best = (q, pr, dataclasses.replace(mesh, X=Xn, D=Dn, T=Tf), s1, p1, inf1, settled)
