@@ -152,7 +152,7 @@ def cap_outline(base_radius, theta_deg, n: int = 201) -> np.ndarray:
     Examples
     --------
     >>> p = cap_outline(1.0, 90.0, 5)      # hemisphere of radius 1
-    >>> p[0].tolist(), [round(v, 12) for v in p[-1]]
+    >>> p[0].tolist(), [round(float(v), 12) for v in p[-1]]
     ([1.0, 0.0], [0.0, 1.0])
     """
     a = float(base_radius)
