@@ -9,7 +9,16 @@ import numpy as np
 import pytest
 
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stitch
-from mixwet.wetting.mesh.geometry import area_terms, gravity_terms, volume_terms
+from mixwet.wetting.mesh.geometry import (
+    AREA,
+    GRAVITY,
+    VOLUME,
+    area_terms,
+    gravity_terms,
+    in_moves,
+    in_xyz,
+    volume_terms,
+)
 from mixwet.wetting.mesh.newton import DropProblem
 from mixwet.wetting.mesh.wall import striped_wall, uniform_wall, wall_terms
 
@@ -115,15 +124,26 @@ def test_stitch_is_a_closed_disk():
     assert set(counts) == {1, 2} and np.sum(counts == 1) == 12
 
 
+# Round-off bar of the fused-vs-definitions comparison: a 6-ring mesh has 216 triangles
+# with O(1) coordinates; every quantity is a sum of at most a few hundred O(1) products,
+# whose rounding error stays below ~1e-14 of the largest term. 1e-13 is 10x that and far
+# below any formula error (O(1)) or a dropped term (the smallest, the gravity Hessian at
+# bond 1.3, is ~1e-2 of the largest).
+ROUND_OFF = 1e-13
+
+
+def _close(u, v):
+    u, v = np.asarray(u, float), np.asarray(v, float)
+    return np.abs(u - v).max() <= ROUND_OFF * max(np.abs(v).max(), 1.0)
+
+
 @pytest.mark.parametrize("bond", [0.0, 1.3])
 @pytest.mark.parametrize("striped", [False, True])
-def test_fused_evaluate_is_bitwise_the_kernel_path(bond, striped):
-    # The fast flat-substrate path (DropProblem._evaluate_fused) forms every quantity with
-    # the same floating-point operations as the geometry.area_s / volume_s / gravity_s
-    # kernels, so energy, gradients, volume and Hessian triplets agree exactly (== 0, not a
-    # tolerance): a reordered sum would already show up here at ~1e-16.
-    from mixwet.wetting.mesh.newton import DropProblem
-
+def test_fused_evaluate_matches_the_term_definitions(bond, striped):
+    # The fast flat-substrate path (DropProblem._evaluate_fused) against the terms as
+    # defined once in geometry (AREA, VOLUME, GRAVITY) and wall.wall_terms, assembled by
+    # DropProblem._evaluate_kernels: energy, gradients, volume and Hessian triplets agree
+    # to round-off.
     r, z, _ = cap_profile(60.0, 1.0)
     m = build_from_profile(r, z, 6)
     wall = striped_wall(-0.5, -0.2, 0.5, 0.25, 0.0, 0.02) if striped else uniform_wall(-0.5)
@@ -132,9 +152,32 @@ def test_fused_evaluate_is_bitwise_the_kernel_path(bond, striped):
     fast = prob.evaluate(s, 0.7)
     ref = prob._evaluate_kernels(s, 0.7)
     for u, v in zip(fast[:4], ref[:4], strict=True):
-        assert np.array_equal(np.asarray(u), np.asarray(v))
-    assert np.array_equal(fast[4].data, ref[4].data)
-    assert np.array_equal(fast[4].rows, ref[4].rows)
+        assert _close(u, v)
+    assert np.array_equal(fast[4].rows, ref[4].rows) and np.array_equal(fast[4].cols, ref[4].cols)
+    assert _close(fast[4].data, ref[4].data)
     E, g, V, gV, hess = prob.evaluate_lazy(s)
-    assert E == ref[0] and np.array_equal(hess(0.7).data, ref[4].data)
+    assert _close(E, ref[0]) and _close(hess(0.7).data, ref[4].data)
+    # the line-search energy and the measured parts are the same definitions
+    parts = prob.parts(s)
+    assert _close(prob.energy(s), ref[0]) and _close(parts["E"], ref[0])
+    assert _close(parts["V"], ref[2]) and _close(prob.volume_only(s), ref[2])
 
+
+@pytest.mark.parametrize("term", [AREA, VOLUME, GRAVITY], ids=lambda t: t.name)
+def test_move_and_xyz_assemblies_are_one_form(term):
+    # in_moves (one direction per vertex) is the xyz assembly projected on the
+    # directions: g_s = D . g_X, H_s = D^T H_X D per triangle (round-off level)
+    rng = np.random.default_rng(7)
+    X = rng.normal(size=(5, 3))
+    T = np.array([[0, 1, 2], [1, 3, 2], [2, 3, 4]])
+    D = rng.normal(size=(5, 3))
+    D /= np.linalg.norm(D, axis=1)[:, None]
+    Dt = D[T]
+    val, gs, Hs = in_moves(term, X, T, Dt)
+    valx, gx, Hx = in_xyz(term, X, T)
+    assert val == pytest.approx(valx, rel=1e-14)
+    gs_v = np.bincount(T.ravel(), weights=gs.ravel(), minlength=len(X))
+    assert _close(gs_v, np.einsum("ik,ik->i", gx, D))
+    Dflat = Dt.reshape(len(T), 9)
+    blocks = np.einsum("mp,mpq,mq->mpq", Dflat, Hx, Dflat).reshape(len(T), 3, 3, 3, 3).sum((2, 4))
+    assert _close(Hs, blocks)

@@ -1,37 +1,44 @@
-"""Per-triangle energies of a triangulated drop surface with analytic gradients and Hessians.
+"""The triangle energy terms of a drop surface, each defined once: value, gradient, Hessian.
 
-All kernels are vectorised over triangles: ``X`` is an (N, 3) vertex array [m], ``T`` an
-(M, 3) integer array of outward-oriented triangles. Each kernel returns the total, the
-gradient as an (N, 3) array and (optionally) the per-triangle Hessian blocks as an
-(M, 9, 9) array ordered (vertex a xyz, vertex b xyz, vertex c xyz).
+``X`` is an (N, 3) vertex array [length], ``T`` an (M, 3) integer array of
+outward-oriented triangles with corners a, b, c. The surface together with the wetted
+footprint on z = 0 bounds the drop; with the origin in that plane the footprint adds
+nothing to the flux integrals, so per triangle:
 
-The surface together with the wetted footprint on z = 0 bounds the drop. With the origin
-in the plane z = 0 the footprint contributes nothing to the flux integrals below, so:
+* area     A = |n| / 2, with n = (b - a) x (c - a);
+* volume   V = a . (b x c) / 6                     (divergence theorem, field x/3);
+* gravity  Z = int z dV = n_z q / 24               (field (0, 0, z^2/2)), with
+  q = sum z_i^2 + sum_{i<j} z_i z_j; exact for linear triangles.
 
-* area        A   = sum |(b - a) x (c - a)| / 2
-* volume      V   = sum a . (b x c) / 6                  (divergence theorem, field x/3)
-* gravity     Z   = int z dV = sum n_z q / 24            (field (0, 0, z^2/2)), with
-  n_z the z-component of (b - a) x (c - a) and q = sum z_i^2 + sum_{i<j} z_i z_j;
-  exact for linear triangles.
+Each term is written as forms over the triangles, as a finite-element code writes its
+weak forms once and assembles them (scikit-fem's ``docs/examples/ex10.py`` does this for
+the minimal-surface energy): :meth:`~Term.local` gathers the per-triangle state at the
+current positions, :meth:`~Term.along` the first-derivative pieces along one move
+direction per corner (an (M, 3, 3) array U: corner k of triangle m moves along U[m, k]),
+and then
+
+* ``value(loc)``: the total [length^d];
+* ``grad(loc, u)``: the linear form, (M, 3) dE/ds_k for corner moves X_k + s_k U_k;
+* ``hess(loc, u, v)``: the bilinear form, (M, 3, 3) U_p^T (d^2E / dX_p dX_q) V_q.
+
+Two assemblies use them: :func:`in_moves` (one direction per vertex, X = X0 + s D: the
+minimiser's coordinates, 3x3 blocks) and :func:`in_xyz` (the three axes at every vertex:
+the (N, 3) gradient and (M, 9, 9) Hessian blocks ordered (a xyz, b xyz, c xyz)). The
+contact-line terms (the wall energy, and on grooves the footprint's volume and gravity) are
+line integrals, defined once in :func:`.wall.wall_terms`. The minimiser's fast path
+(:meth:`.newton.DropProblem._evaluate_fused`) fuses these terms for fixed directions; a
+test checks it against these definitions at round-off level.
 """
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
-__all__ = ["area_terms", "volume_terms", "gravity_terms", "skew"]
-
-
-def skew(v: np.ndarray) -> np.ndarray:
-    """Cross-product matrices [v]_x of an (..., 3) array, shape (..., 3, 3)."""
-    z = np.zeros(v.shape[:-1])
-    x, y, w = v[..., 0], v[..., 1], v[..., 2]
-    return np.stack([np.stack([z, -w, y], -1), np.stack([w, z, -x], -1),
-                     np.stack([-y, x, z], -1)], -2)
-
-
-def _corners(X, T):
-    return X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
+__all__ = ["Term", "AREA", "VOLUME", "GRAVITY", "total", "in_moves", "in_xyz", "axis_gradient",
+           "area_terms", "volume_terms", "gravity_terms", "area_s", "volume_s", "gravity_s",
+           "cross"]
 
 
 def cross(u, v):
@@ -46,6 +53,185 @@ def cross(u, v):
     return out
 
 
+def _dot(u, v):
+    return np.einsum("...k,...k->...", u, v)
+
+
+def _corners(X, T):
+    return X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
+
+
+# corner pairs (p, q = p + 1) and the third corner r = p + 2, cyclically
+_PAIRS = ((0, 1, 2), (1, 2, 0), (2, 0, 1))
+
+
+class Term:
+    """One triangle energy term (see the module text for the forms)."""
+
+    name = ""
+
+    def local(self, co, first: bool = True):
+        """Per-triangle state at the corner positions ``co = (a, b, c)``; with
+        ``first=False`` only what :meth:`value` needs."""
+        raise NotImplementedError
+
+    def value(self, loc) -> float:
+        raise NotImplementedError
+
+    def along(self, loc, U):
+        """First-derivative pieces along the corner directions U (M, 3, 3)."""
+        raise NotImplementedError
+
+    def grad(self, loc, u) -> np.ndarray:
+        raise NotImplementedError
+
+    def hess(self, loc, u, v) -> np.ndarray:
+        raise NotImplementedError
+
+
+class _Area(Term):
+    """A = |n| / 2. Along corner directions U, with e_k = X_{k+1} - X_{k+2}:
+    dn/ds_k = U_k x e_k, dA/ds_k = n^ . (U_k x e_k) / 2, and
+
+        d^2A/ds_p ds_q = [J_p . J_q - (n^ . J_p)(n^ . J_q)] / (2 |n|) + n^ . d^2n / 2,
+
+    with J_k = U_k x e_k and d^2n = U_p x V_q for q = p + 1 (V_p x U_q for q = p - 1)."""
+
+    name = "area"
+
+    def local(self, co, first=True):
+        a, b, c = co
+        n = cross(b - a, c - a)
+        nn = np.sqrt(_dot(n, n))
+        if not first:
+            return SimpleNamespace(nn=nn)
+        return SimpleNamespace(nn=nn, nh=n / nn[:, None], e=np.stack([b - c, c - a, a - b], 1))
+
+    def value(self, loc):
+        return 0.5 * loc.nn.sum()
+
+    def along(self, loc, U):
+        J = cross(U, loc.e)
+        return SimpleNamespace(U=U, J=J, g=0.5 * _dot(loc.nh[:, None, :], J))
+
+    def grad(self, loc, u):
+        return u.g
+
+    def hess(self, loc, u, v):
+        H = (np.einsum("mak,mbk->mab", u.J, v.J) - u.g[:, :, None] * v.g[:, None, :] * 4.0) \
+            / loc.nn[:, None, None]
+        same = v is u
+        for p, q, _ in _PAIRS:
+            t = _dot(loc.nh, cross(u.U[:, p], v.U[:, q]))
+            H[:, p, q] += t
+            H[:, q, p] += t if same else _dot(loc.nh, cross(v.U[:, p], u.U[:, q]))
+        return 0.5 * H
+
+
+class _Volume(Term):
+    """V = a . (b x c) / 6. dV/ds_k = U_k . (X_{k+1} x X_{k+2}) / 6, and
+    d^2V/ds_p ds_q = X_r . (U_p x V_q) / 6 for q = p + 1 (r the third corner), zero on the
+    diagonal."""
+
+    name = "volume"
+
+    def local(self, co, first=True):
+        a, b, c = co
+        return SimpleNamespace(co=co, bc=cross(b, c))
+
+    def value(self, loc):
+        return _dot(loc.co[0], loc.bc).sum() / 6.0
+
+    def along(self, loc, U):
+        a, b, c = loc.co
+        cr = getattr(loc, "cr", None)
+        if cr is None:
+            cr = loc.cr = np.stack([loc.bc, cross(c, a), cross(a, b)], 1)
+        return SimpleNamespace(U=U, g=_dot(U, cr) / 6.0)
+
+    def grad(self, loc, u):
+        return u.g
+
+    def hess(self, loc, u, v):
+        H = np.zeros(u.g.shape + (3,))
+        same = v is u
+        for p, q, r in _PAIRS:
+            t = _dot(loc.co[r], cross(u.U[:, p], v.U[:, q])) / 6.0
+            H[:, p, q] = t
+            H[:, q, p] = t if same else _dot(loc.co[r], cross(v.U[:, p], u.U[:, q])) / 6.0
+        return H
+
+
+class _Gravity(Term):
+    """Z = n_z q / 24 with n_z = sum_k x_k (y_{k+1} - y_{k+2}) and
+    q = (sum z_i^2 + (sum z_i)^2) / 2. Along U: dn_z/ds_k = U_kx (y_{k+1} - y_{k+2}) +
+    U_ky (x_{k+2} - x_{k+1}), dq/ds_k = U_kz (z_k + sum z), and
+
+        d^2Z = [q d^2n_z + n_z d^2q + dn_z(U) dq(V) + dq(U) dn_z(V)] / 24,
+
+    with d^2q/ds_p ds_q = U_pz V_qz (1 + delta_pq) and d^2n_z = U_px V_qy - U_py V_qx for
+    q = p + 1 (V_px U_qy - V_py U_qx for q = p - 1)."""
+
+    name = "gravity"
+
+    def local(self, co, first=True):
+        a, b, c = co
+        x = np.stack([a[:, 0], b[:, 0], c[:, 0]], 1)
+        y = np.stack([a[:, 1], b[:, 1], c[:, 1]], 1)
+        z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
+        yn = np.roll(y, -1, 1) - np.roll(y, -2, 1)   # y_{k+1} - y_{k+2}
+        xn = np.roll(x, -2, 1) - np.roll(x, -1, 1)   # x_{k+2} - x_{k+1}
+        S = z.sum(1)
+        return SimpleNamespace(z=z, yn=yn, xn=xn, S=S, nz=_dot(x, yn),
+                               q=0.5 * (_dot(z, z) + S * S))
+
+    def value(self, loc):
+        return (loc.nz * loc.q).sum() / 24.0
+
+    def along(self, loc, U):
+        gnz = U[..., 0] * loc.yn + U[..., 1] * loc.xn
+        gq = U[..., 2] * (loc.z + loc.S[:, None])
+        return SimpleNamespace(U=U, gnz=gnz, gq=gq)
+
+    def grad(self, loc, u):
+        return (u.gnz * loc.q[:, None] + loc.nz[:, None] * u.gq) / 24.0
+
+    def hess(self, loc, u, v):
+        U, V = u.U, v.U
+        Hq = U[..., 2][:, :, None] * V[..., 2][:, None, :]
+        Hq = Hq + Hq * np.eye(3)[None]
+        Hnz = np.zeros(Hq.shape)
+        same = v is u
+        for p, q_, _ in _PAIRS:
+            cz = U[:, p, 0] * V[:, q_, 1] - U[:, p, 1] * V[:, q_, 0]
+            Hnz[:, p, q_] = cz
+            Hnz[:, q_, p] = cz if same else V[:, p, 0] * U[:, q_, 1] - V[:, p, 1] * U[:, q_, 0]
+        return (loc.q[:, None, None] * Hnz + loc.nz[:, None, None] * Hq
+                + u.gnz[:, :, None] * v.gq[:, None, :] + u.gq[:, :, None] * v.gnz[:, None, :]) / 24.0
+
+
+AREA, VOLUME, GRAVITY = _Area(), _Volume(), _Gravity()
+
+
+def total(term: Term, X, T, corners=None) -> float:
+    """Total of ``term`` over the triangles [length^2, ^3 or ^4]."""
+    co = _corners(X, T) if corners is None else corners
+    return term.value(term.local(co, first=False))
+
+
+def in_moves(term: Term, X, T, Dt, hessian=True, corners=None):
+    """Value, per-triangle gradient (M, 3) and Hessian (M, 3, 3) of ``term`` for moves of
+    the corners along ``Dt`` (the (M, 3, 3) array ``D[T]`` of the vertex directions)."""
+    co = _corners(X, T) if corners is None else corners
+    loc = term.local(co)
+    u = term.along(loc, Dt)
+    return term.value(loc), term.grad(loc, u), (term.hess(loc, u, u) if hessian else None)
+
+
+def _axes(M):
+    return [np.broadcast_to(np.eye(3)[i], (M, 3, 3)) for i in range(3)]
+
+
 def _scatter(N, T, g_t):
     """Sum per-triangle vertex gradients (M, 3, 3) into an (N, 3) array."""
     g = np.zeros((N, 3))
@@ -54,8 +240,31 @@ def _scatter(N, T, g_t):
     return g
 
 
+def in_xyz(term: Term, X, T, hessian=True):
+    """Value, (N, 3) gradient and (M, 9, 9) Hessian blocks of ``term`` in the vertex
+    coordinates, blocks ordered (a xyz, b xyz, c xyz): the forms along the three axes."""
+    loc = term.local(_corners(X, T))
+    us = [term.along(loc, E) for E in _axes(len(T))]
+    g_t = np.stack([term.grad(loc, u) for u in us], 2)       # (M, corner, axis)
+    g = _scatter(len(X), T, g_t)
+    if not hessian:
+        return term.value(loc), g, None
+    H = np.empty((len(T), 3, 3, 3, 3))                       # (M, p, i, q, j)
+    for i in range(3):
+        for j in range(3):
+            H[:, :, i, :, j] = term.hess(loc, us[i], us[j])
+    return term.value(loc), g, H.reshape(len(T), 9, 9)
+
+
+def axis_gradient(term: Term, X, T, axis: int) -> np.ndarray:
+    """(N,) derivative of ``term`` with respect to each vertex's coordinate ``axis``."""
+    loc = term.local(_corners(X, T))
+    g_t = term.grad(loc, term.along(loc, _axes(len(T))[axis]))
+    return np.bincount(T.ravel(), weights=g_t.ravel(), minlength=len(X))
+
+
 def area_terms(X, T, hessian=True):
-    """Total area [m^2], gradient [m] and Hessian blocks [-] of the triangulated surface.
+    """Total area [m^2], (N, 3) gradient [m] and (M, 9, 9) Hessian blocks [-].
 
     Examples
     --------
@@ -64,30 +273,11 @@ def area_terms(X, T, hessian=True):
     >>> float(A)
     0.5
     """
-    a, b, c = _corners(X, T)
-    n = np.cross(b - a, c - a)
-    nn = np.linalg.norm(n, axis=1)
-    nh = n / nn[:, None]
-    # dn = J dX with J = [-[b-c]x, -[c-a]x, -[a-b]x]
-    J = -np.concatenate([skew(b - c), skew(c - a), skew(a - b)], axis=2)  # (M,3,9)
-    g_t = 0.5 * np.einsum("mi,mij->mj", nh, J).reshape(-1, 3, 3)
-    A = 0.5 * nn.sum()
-    g = _scatter(len(X), T, g_t)
-    if not hessian:
-        return A, g, None
-    P = np.eye(3)[None] - nh[:, :, None] * nh[:, None, :]
-    H = np.einsum("mki,mkl,mlj->mij", J, P, J) / nn[:, None, None]
-    N = skew(nh)
-    Hm = np.zeros_like(H)
-    # second-order term of n: n_hat . d2n = -2 (da.N db + db.N dc + dc.N da)
-    for (p, q) in ((0, 1), (1, 2), (2, 0)):
-        Hm[:, 3 * p:3 * p + 3, 3 * q:3 * q + 3] = -N
-        Hm[:, 3 * q:3 * q + 3, 3 * p:3 * p + 3] = N
-    return A, g, 0.5 * (H + Hm)
+    return in_xyz(AREA, X, T, hessian)
 
 
 def volume_terms(X, T, hessian=True):
-    """Enclosed volume [m^3], gradient [m^2] and Hessian blocks [m] (closed by z = 0).
+    """Enclosed volume [m^3] (closed by z = 0), gradient [m^2] and Hessian blocks [m].
 
     Examples
     --------
@@ -96,19 +286,7 @@ def volume_terms(X, T, hessian=True):
     >>> round(float(volume_terms(X, T)[0]), 12)
     0.166666666667
     """
-    a, b, c = _corners(X, T)
-    V = np.einsum("mi,mi->", a, np.cross(b, c)) / 6.0
-    g_t = np.stack([np.cross(b, c), np.cross(c, a), np.cross(a, b)], axis=1) / 6.0
-    g = _scatter(len(X), T, g_t)
-    if not hessian:
-        return V, g, None
-    H = np.zeros((len(T), 9, 9))
-    for (p, q, r) in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-        # d2/dp dq of p.(q x r) = -[r]x
-        S = skew((a, b, c)[r]) / 6.0
-        H[:, 3 * p:3 * p + 3, 3 * q:3 * q + 3] = -S
-        H[:, 3 * q:3 * q + 3, 3 * p:3 * p + 3] = S
-    return V, g, H
+    return in_xyz(VOLUME, X, T, hessian)
 
 
 def gravity_terms(X, T, hessian=True):
@@ -121,118 +299,20 @@ def gravity_terms(X, T, hessian=True):
     >>> round(float(gravity_terms(X, T)[0]) * 24, 12)
     1.0
     """
-    a, b, c = _corners(X, T)
-    x = np.stack([a[:, 0], b[:, 0], c[:, 0]], 1)
-    y = np.stack([a[:, 1], b[:, 1], c[:, 1]], 1)
-    z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-    yn = np.roll(y, -1, 1) - np.roll(y, -2, 1)   # y_{i+1} - y_{i+2}
-    xn = np.roll(x, -2, 1) - np.roll(x, -1, 1)   # x_{i+2} - x_{i+1}
-    nz = np.einsum("mi,mi->m", x, yn)
-    S = z.sum(1)
-    q = 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)
-    Z = (nz * q).sum() / 24.0
-    # gradients per corner (x, y, z)
-    gnz = np.stack([yn, xn, np.zeros_like(z)], axis=2)          # (M,3,3)
-    gq = np.stack([np.zeros_like(z), np.zeros_like(z), z + S[:, None]], axis=2)
-    g_t = (gnz * q[:, None, None] + nz[:, None, None] * gq) / 24.0
-    g = _scatter(len(X), T, g_t)
-    if not hessian:
-        return Z, g, None
-    M = len(T)
-    Hnz = np.zeros((9, 9))
-    for i in range(3):
-        j, k = (i + 1) % 3, (i + 2) % 3
-        # d nz / dx_i = y_j - y_k  ->  d2 / dx_i dy_j = +1, d2 / dx_i dy_k = -1
-        Hnz[3 * i, 3 * j + 1] += 1.0
-        Hnz[3 * i, 3 * k + 1] -= 1.0
-    Hnz = Hnz + Hnz.T
-    Hq = np.zeros((9, 9))
-    zi = [2, 5, 8]
-    Hq[np.ix_(zi, zi)] = np.ones((3, 3)) + np.eye(3)
-    gnzf = gnz.reshape(M, 9)
-    gqf = gq.reshape(M, 9)
-    H = (q[:, None, None] * Hnz[None] + nz[:, None, None] * Hq[None]
-         + gnzf[:, :, None] * gqf[:, None, :] + gqf[:, :, None] * gnzf[:, None, :]) / 24.0
-    return Z, g, H
-
-
-# --- the same kernels reduced to moves along fixed directions ------------------------
-# With X = X0 + s D (one unit direction d_i per vertex) only D^T g and D^T H D are
-# needed; computing them directly per triangle costs 3x3 instead of 9x9 blocks.
-
-def _dot(u, v):
-    return np.einsum("...k,...k->...", u, v)
-
-
-_PAIRS = ((0, 1, 2), (1, 2, 0), (2, 0, 1))
+    return in_xyz(GRAVITY, X, T, hessian)
 
 
 def area_s(X, T, Dt, hessian=True, corners=None):
-    """Area [m^2] with per-triangle gradient (M, 3) and Hessian (M, 3, 3) in move coordinates.
-
-    ``Dt`` is the (M, 3, 3) array of the corner move directions ``D[T]``.
-    """
-    a, b, c = _corners(X, T) if corners is None else corners
-    n = cross(b - a, c - a)
-    nn = np.sqrt(_dot(n, n))
-    nh = n / nn[:, None]
-    e = np.stack([b - c, c - a, a - b], 1)
-    JD = cross(Dt, e)                              # dn/ds_a = d_a x e_a
-    g = 0.5 * _dot(nh[:, None, :], JD)
-    A = 0.5 * nn.sum()
-    if not hessian:
-        return A, g, None
-    H = (np.einsum("mak,mbk->mab", JD, JD) - g[:, :, None] * g[:, None, :] * 4.0) / nn[:, None, None]
-    for p, q, _ in _PAIRS:
-        t = _dot(nh, cross(Dt[:, p], Dt[:, q]))
-        H[:, p, q] += t
-        H[:, q, p] += t
-    return A, g, 0.5 * H
+    """Area [m^2] with per-triangle gradient (M, 3) and Hessian (M, 3, 3) in move
+    coordinates (``Dt`` = ``D[T]``, (M, 3, 3))."""
+    return in_moves(AREA, X, T, Dt, hessian, corners)
 
 
 def volume_s(X, T, Dt, hessian=True, corners=None):
     """Volume [m^3] with per-triangle gradient and Hessian in move coordinates."""
-    a, b, c = _corners(X, T) if corners is None else corners
-    bc = cross(b, c)
-    V = _dot(a, bc).sum() / 6.0
-    cr = np.stack([bc, cross(c, a), cross(a, b)], 1)
-    g = _dot(Dt, cr) / 6.0
-    if not hessian:
-        return V, g, None
-    H = np.zeros((len(T), 3, 3))
-    P = (a, b, c)
-    for p, q, r in _PAIRS:
-        t = _dot(P[r], cross(Dt[:, p], Dt[:, q])) / 6.0
-        H[:, p, q] = t
-        H[:, q, p] = t
-    return V, g, H
+    return in_moves(VOLUME, X, T, Dt, hessian, corners)
 
 
 def gravity_s(X, T, Dt, hessian=True, corners=None):
     """int z dV [m^4] with per-triangle gradient and Hessian in move coordinates."""
-    a, b, c = _corners(X, T) if corners is None else corners
-    x = np.stack([a[:, 0], b[:, 0], c[:, 0]], 1)
-    y = np.stack([a[:, 1], b[:, 1], c[:, 1]], 1)
-    z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-    yn = np.roll(y, -1, 1) - np.roll(y, -2, 1)
-    xn = np.roll(x, -2, 1) - np.roll(x, -1, 1)
-    nz = _dot(x, yn)
-    S = z.sum(1)
-    q = 0.5 * (_dot(z, z) + S * S)
-    Z = (nz * q).sum() / 24.0
-    gnz = Dt[..., 0] * yn + Dt[..., 1] * xn
-    gq = Dt[..., 2] * (z + S[:, None])
-    g = (gnz * q[:, None] + nz[:, None] * gq) / 24.0
-    if not hessian:
-        return Z, g, None
-    dz = Dt[..., 2]
-    Hq = dz[:, :, None] * dz[:, None, :]
-    Hq = Hq + Hq * np.eye(3)[None]
-    Hnz = np.zeros((len(T), 3, 3))
-    for p, q_, _ in _PAIRS:
-        cz = Dt[:, p, 0] * Dt[:, q_, 1] - Dt[:, p, 1] * Dt[:, q_, 0]
-        Hnz[:, p, q_] = cz          # s(p, p+1) = +1
-        Hnz[:, q_, p] = cz
-    H = (q[:, None, None] * Hnz + nz[:, None, None] * Hq
-         + gnz[:, :, None] * gq[:, None, :] + gq[:, :, None] * gnz[:, None, :]) / 24.0
-    return Z, g, H
+    return in_moves(GRAVITY, X, T, Dt, hessian, corners)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import ConvergenceError
-from .geometry import _dot, area_s, area_terms, cross, gravity_s, gravity_terms, volume_s, volume_terms
+from .geometry import AREA, GRAVITY, VOLUME, _dot, axis_gradient, cross, in_moves, total
 from .wall import WallField, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
@@ -54,7 +54,7 @@ class DropProblem:
         self._lcols = np.broadcast_to(e[:, None, :], (len(e), 2, 2)).ravel()
         # per-topology constants of the fused kernel (fixed directions D, flat substrate):
         # corner k's pair (k+1, k+2) cross products of the move directions, and the
-        # constant parts of the gravity Hessian (see geometry.gravity_s)
+        # constant parts of the gravity Hessian (see geometry.GRAVITY)
         self._Tf = T.ravel()
         self._Dline = D[line, :2]
         Dt = self._Dt
@@ -90,17 +90,19 @@ class DropProblem:
         int z dV (:mod:`.substrates.grooves`)."""
         return wall_terms(X[self.line, :2], field, hessian)
 
+    def _corners(self, X):
+        return X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
+
     def volume_only(self, s):
         X = self.positions(s)
-        a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
-        V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
+        V = total(VOLUME, X, self.T, self._corners(X))
         if self.groove is not None:
             V += self._line_integral(X, self.groove.volume)[0]
         return V
 
     def volume(self, s, grad=False):
         X = self.positions(s)
-        V, gV, _ = volume_s(X, self.T, self.dirs(X), hessian=False)
+        V, gV, _ = in_moves(VOLUME, X, self.T, self.dirs(X), hessian=False)
         if self.groove is not None:
             Vs, gs_, _ = self._line_integral(X, self.groove.volume)
             V += Vs
@@ -114,17 +116,14 @@ class DropProblem:
     def parts(self, s):
         """Dimensionless A_lv, A_sl (footprint), Z = int z dV, E_wall, V and E."""
         X = self.positions(s)
-        a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
-        n = cross(b - a, c - a)
-        A = 0.5 * float(np.sqrt(np.einsum("mk,mk->m", n, n)).sum())
-        z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-        S = z.sum(1)
-        Z = float((n[:, 2] * 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)).sum()) / 24.0
+        co = self._corners(X)
+        A = float(total(AREA, X, self.T, co))
+        Z = float(total(GRAVITY, X, self.T, co))
+        V = float(total(VOLUME, X, self.T, co))
         P = X[self.line, :2]
         Ew = wall_terms(P, self.wall, hessian=False)[0]
         Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0)
         Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
-        V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
         if self.groove is not None:
             V += self._line_integral(X, self.groove.volume)[0]
             Z += self._line_integral(X, self.groove.gravity)[0]
@@ -133,13 +132,10 @@ class DropProblem:
     def energy(self, s):
         """Dimensionless energy only (line search)."""
         X = self.positions(s)
-        a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
-        n = cross(b - a, c - a)
-        E = 0.5 * np.sqrt(np.einsum("mk,mk->m", n, n)).sum()
+        co = self._corners(X)
+        E = total(AREA, X, self.T, co)
         if self.bond:
-            z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-            S = z.sum(1)
-            E += self.bond * (n[:, 2] * 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)).sum() / 24.0
+            E += self.bond * total(GRAVITY, X, self.T, co)
             if self.groove is not None:
                 E += self.bond * self._line_integral(X, self.groove.gravity)[0]
         return E + wall_terms(X[self.line, :2], self.wall, hessian=False)[0]
@@ -161,10 +157,10 @@ class DropProblem:
 
     def _evaluate_fused(self, s):
         """:meth:`evaluate` for fixed move directions in one pass over the triangles: the
-        area, volume and gravity terms of geometry.area_s / volume_s / gravity_s share
+        area, volume and gravity forms of :mod:`.geometry` (AREA, VOLUME, GRAVITY) share
         the corner gathers and the (constant) direction cross products, and the Hessian is
-        built only on request. Each quantity is formed by the same floating-point
-        operations as in those kernels, so both paths agree bit for bit (tested)."""
+        built only on request. The fast path of flat and striped substrates; a test checks
+        it against :meth:`_evaluate_kernels`, the definitions, at round-off level."""
         X = self.X0 + s[:, None] * self.D
         XT = X[self.T]                                   # (M, 3 corners, xyz)
         a, b, c = XT[:, 0], XT[:, 1], XT[:, 2]
@@ -183,7 +179,7 @@ class DropProblem:
         bond = self.bond
         if bond:
             # contiguous (M, 3) copies: einsum's and sum's short reductions then run the
-            # same loops as in gravity_s (strided inputs can change the summation order)
+            # same loops as in geometry.GRAVITY (strided inputs can change the summation order)
             x = np.ascontiguousarray(XT[..., 0])
             z = np.ascontiguousarray(XT[..., 2])
             yn = np.ascontiguousarray(e[..., 1])         # y_{k+1} - y_{k+2}
@@ -233,8 +229,7 @@ class DropProblem:
             Hs = Hs + self.bond * HZ
         Hl = self._Hl_uniform if self.wall.uniform is not None else None
         if Hl is None:
-            Hw = wall_terms(P, self.wall, True)[2]
-            Hl = np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
+            Hl = self._line_blocks(wall_terms(P, self.wall, True)[2])
             if self.wall.uniform is not None:
                 # a homogeneous wall's Hessian blocks do not depend on the positions, and the
                 # move directions are fixed: the same blocks at every step
@@ -242,17 +237,25 @@ class DropProblem:
         data = np.concatenate([Hs.ravel(), Hl.ravel()])
         return _Hess(self, data)
 
+    def _line_blocks(self, Hw):
+        """Per-edge (m, 2, 2) Hessian blocks in the line vertices' move coordinates from the
+        (m, 4, 4) blocks of :func:`.wall.wall_terms` in (x_i, y_i, x_j, y_j)."""
+        return np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
+
     def _evaluate_kernels(self, s, p=0.0, hessian=True):
-        """:meth:`evaluate` from the separate geometry kernels (any substrate, grooves
-        included)."""
+        """:meth:`evaluate` from the term definitions (:mod:`.geometry` for the triangles,
+        :func:`.wall.wall_terms` for the contact line): any substrate, grooves included.
+
+        E = AREA + bond GRAVITY + wall, constraint VOLUME; on grooves the contact line
+        adds the footprint's volume and gravity line integrals and rides on z = f(y)."""
         X = self.positions(s)
         Dt = self.dirs(X)
-        co = (X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]])
-        A, gA, HA = area_s(X, self.T, Dt, hessian, co)
-        V, gV, HV = volume_s(X, self.T, Dt, hessian, co)
+        co = self._corners(X)
+        A, gA, HA = in_moves(AREA, X, self.T, Dt, hessian, co)
+        V, gV, HV = in_moves(VOLUME, X, self.T, Dt, hessian, co)
         E, gt = A, gA
         if self.bond:
-            Z, gZ, HZ = gravity_s(X, self.T, Dt, hessian, co)
+            Z, gZ, HZ = in_moves(GRAVITY, X, self.T, Dt, hessian, co)
             E = E + self.bond * Z
             gt = gt + self.bond * gZ
         Ew, gw, Hw = wall_terms(X[self.line, :2], self.wall, hessian)
@@ -279,16 +282,15 @@ class DropProblem:
             Hs = Hs + self.bond * HZ
         if self.groove is not None:
             Hw = Hw - p * HVl
-        Hl = np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
-        data = np.concatenate([Hs.ravel(), Hl.ravel()])
+        data = np.concatenate([Hs.ravel(), self._line_blocks(Hw).ravel()])
         H = _Hess(self, data)
         if self.groove is not None:
             # second derivative of the line vertices' z = f(y(s)): g_z f''(y) d_y^2
             Tb = self._band
-            gz = area_terms(X, Tb, hessian=False)[1][self.line, 2]
-            gz = gz - p * volume_terms(X, Tb, hessian=False)[1][self.line, 2]
+            gz = axis_gradient(AREA, X, Tb, 2)[self.line]
+            gz = gz - p * axis_gradient(VOLUME, X, Tb, 2)[self.line]
             if self.bond:
-                gz = gz + self.bond * gravity_terms(X, Tb, hessian=False)[1][self.line, 2]
+                gz = gz + self.bond * axis_gradient(GRAVITY, X, Tb, 2)[self.line]
             dy = self.D[self.line, 1]
             H.add_diagonal(self.line, gz * self.groove.d2f(X[self.line, 1]) * dy * dy)
         return E, gs, V, gVs, H
