@@ -140,7 +140,7 @@ class _Volume(Term):
         return SimpleNamespace(co=co, bc=cross(b, c))
 
     def value(self, loc):
-        return _dot(loc.co[0], loc.bc).sum() / 6.0
+        return np.einsum("mk,mk->", loc.co[0], loc.bc) / 6.0
 
     def along(self, loc, U):
         a, b, c = loc.co
@@ -176,14 +176,18 @@ class _Gravity(Term):
 
     def local(self, co, first=True):
         a, b, c = co
-        x = np.stack([a[:, 0], b[:, 0], c[:, 0]], 1)
-        y = np.stack([a[:, 1], b[:, 1], c[:, 1]], 1)
+        xa, xb, xc = a[:, 0], b[:, 0], c[:, 0]
+        ya, yb, yc = a[:, 1], b[:, 1], c[:, 1]
+        y1, y2, y0 = yb - yc, yc - ya, ya - yb            # y_{k+1} - y_{k+2}, k = a, b, c
+        nz = xa * y1 + xb * y2 + xc * y0
         z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-        yn = np.roll(y, -1, 1) - np.roll(y, -2, 1)   # y_{k+1} - y_{k+2}
-        xn = np.roll(x, -2, 1) - np.roll(x, -1, 1)   # x_{k+2} - x_{k+1}
         S = z.sum(1)
-        return SimpleNamespace(z=z, yn=yn, xn=xn, S=S, nz=_dot(x, yn),
-                               q=0.5 * (_dot(z, z) + S * S))
+        q = 0.5 * (_dot(z, z) + S * S)
+        if not first:
+            return SimpleNamespace(nz=nz, q=q)
+        yn = np.stack([y1, y2, y0], 1)
+        xn = np.stack([xc - xb, xa - xc, xb - xa], 1)   # x_{k+2} - x_{k+1}
+        return SimpleNamespace(z=z, yn=yn, xn=xn, S=S, nz=nz, q=q)
 
     def value(self, loc):
         return (loc.nz * loc.q).sum() / 24.0
