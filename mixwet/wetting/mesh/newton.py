@@ -178,8 +178,8 @@ class DropProblem:
         gt = gA
         bond = self.bond
         if bond:
-            # contiguous (M, 3) copies: einsum's and sum's short reductions then run the
-            # same loops as in geometry.GRAVITY (strided inputs can change the summation order)
+            # contiguous (M, 3) copies: einsum's and sum's short reductions run faster on
+            # them (and in a fixed order) than on the strided corner views
             x = np.ascontiguousarray(XT[..., 0])
             z = np.ascontiguousarray(XT[..., 2])
             yn = np.ascontiguousarray(e[..., 1])         # y_{k+1} - y_{k+2}
