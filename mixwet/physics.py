@@ -35,7 +35,7 @@ def young_cos(gamma_sv, gamma_sl, gamma_lv):
 
     Examples
     --------
-    >>> float(young_cos(0.040, 0.004, 0.072))
+    >>> round(float(young_cos(0.040, 0.004, 0.072)), 12)
     0.5
     """
     return (gamma_sv - gamma_sl) / gamma_lv
