@@ -3,7 +3,7 @@
 Pipeline: scale the scene (length V^(1/3), tension gamma_lv) -> build ring meshes on the
 spherical cap at two or three resolutions n0 = n1/2, n1, n2 = 2 n1 -> Newton-KKT minimum
 at exact volume on each (the coarser solution seeds the finer) -> quality maintenance of
-levels the solution has deformed (:mod:`.remesh`) -> measure -> Richardson
+levels the solution has deformed (:mod:`.maintenance`) -> measure -> Richardson
 extrapolation of every scalar output with the h^2 law of linear elements -> error
 estimate from the change of the extrapolated value between level pairs.
 """
@@ -20,9 +20,9 @@ from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Flat, Grooved, Striped
 from .build import build_from_profile, cap_profile, cap_table, profile_table
+from .maintenance import maintain_quality
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
-from .remesh import maintain_quality
 from .wall import striped_wall, uniform_wall
 
 __all__ = ["solve_mesh", "rings_for_tol"]
@@ -85,6 +85,11 @@ def _wall_and_start(scene, L, delta):
                      "solve_mesh and the effective model; Evolver export takes Flat or Striped)")
 
 
+# public name for the Evolver export (mixwet.io.evolver), until the wall terms move to
+# the mesh problem a substrate builds
+wall_and_start = _wall_and_start
+
+
 def _start_profile(theta0, bond, kind):
     """Dense (r, z) profile from the apex for the initial mesh: the spherical cap, or the
     axisymmetric Young-Laplace drop at the same Bond number (scaled units, V = 1)."""
@@ -115,7 +120,8 @@ def _level(scene_d, n, theta0, seeds=(), force=False, coarse=None):
 
         m = build_graded(r, z, n, grading_eps(r, z, n, scene_d["line_factor"]))
     else:
-        m = build_from_profile(r, z, n, table=scene_d.get("table"))
+        m = build_from_profile(r, z, n, table=scene_d.get("table"),
+                               stretch=scene_d.get("stretch", 1.0))
     if scene_d.get("y0"):   # centre the drop on a stripe: the symmetric position
         m.X[:, 1] += scene_d["y0"]
     groove = scene_d.get("groove")
@@ -359,7 +365,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         the ring-averaged (r, z) [m] from the contact line to the apex; ``extra`` holds
         the per-level values, the contact line ``contact_line`` (m, 3) [m], the mesh
         quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
-        angle before / after, see :func:`.remesh.maintain_quality`) and the Newton residual
+        angle before / after, see :func:`.maintenance.maintain_quality`) and the Newton residual
         history.
 
     Raises
@@ -431,6 +437,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
                "isotropic": isinstance(scene.substrate, Flat) or (
                    isinstance(scene.substrate, Grooved) and scene.substrate.depth == 0.0),
                "maxiter": int(maxiter), "line_factor": line_factor,
+               "stretch": float(wextra.get("start_stretch", 1.0)),
                "state": {"scene": scene, "volume": float(scene.volume)}}
     bond = scene_d["bond"]
     kind = "axisym" if (bond > 2.0 or theta0 > 150.0) else "cap"

@@ -54,6 +54,7 @@ import math
 import numpy as np
 
 from ....errors import ConvergenceError, InputError
+from ...result import wicking_result
 from ..wall import striped_wall
 
 __all__ = ["groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
@@ -124,21 +125,6 @@ def wicks(scene) -> bool:
     return c >= 1.0
 
 
-def wicking_result(scene):
-    """The "spreads" DropResult (tier "none") for a scene whose grooves wick (see wicks)."""
-    from ...solve import spreads_result
-
-    sub = scene.substrate
-    th = float(scene.contact_angle)
-    c = sub.roughness * math.cos(math.radians(th))
-    reason = (f"complete Wenzel wetting (hemiwicking): roughness r = {sub.roughness:.4g} times "
-              f"cos(theta_Y = {th:.4g} deg) = {c:.4g} >= 1, so the grooves wick the liquid and "
-              "it spreads along them into a film (no finite drop)")
-    return spreads_result(scene).replace(
-        reason=reason, extra={"grooves": "effective", "roughness": sub.roughness,
-                              "r_cos_theta_y": c, "pinning": "none (wicking)"})
-
-
 def band_wall(scene, b, L):
     """Dimensionless wall field: Wenzel band |y| <= b [m], barrier outside."""
     cw = _wenzel_cos(scene)
@@ -203,11 +189,9 @@ def start_stretch_for_band(b: float, a_w: float) -> float:
 
 def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
-    from an elliptic start mesh (:func:`..build.stretched_start`) when it is narrow; if one
-    start fails, stretches 8 % lower and higher and then the round start are tried before
-    the ConvergenceError is passed on."""
-    from ..build import stretched_start
-
+    from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`, handed over as ``start_stretch``)
+    when it is narrow; if one start fails, stretches 8 % lower and higher and then the
+    round start are tried before the ConvergenceError is passed on."""
     a = start_stretch_for_band(b, a_w)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
@@ -215,8 +199,7 @@ def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
     for i, st in enumerate(starts):
         try:
-            with stretched_start(st):
-                return solve(scene, tol, (wall, th_w, {}), **options)
+            return solve(scene, tol, (wall, th_w, {"start_stretch": st}), **options)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
