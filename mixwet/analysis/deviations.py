@@ -263,6 +263,7 @@ def _context(o):
     from ..properties.composition import mixture_density
     from ..properties.mixing import mixture_sigma
     from ..properties.wetting_inputs import wetting_inputs
+    from ..scenes import substrate_geometry
 
     system, T, basis = o["system"], o["T"], o["basis"]
     meas = meas_all = None
@@ -301,7 +302,7 @@ def _context(o):
         gamma_lv_ideal_model=ideal_glv,
         sigma_pure=np.asarray(mixture_sigma(system, [1.0, 0.0], T, model="ideal"), float),
         density_pure=np.asarray(mixture_density(system, [1.0, 0.0], T), float),
-        measured_label=label, geometry=nonid["geometry"])
+        measured_label=label, geometry=substrate_geometry(nonid["substrate"]))
     if meas is None:
         mv = di.MeasuredValues.empty(n, o["volume"])
     else:
@@ -758,7 +759,8 @@ def _meta(tab, ctx, mv, meas, o, tests):
 def _substrate_for(substrate, surface):
     if isinstance(substrate, str):
         return _substrate_label(substrate, surface)
-    if surface == "grooved" and getattr(substrate, "geometry", substrate).__class__.__name__ == "Flat":
+    if surface == "grooved" and (getattr(substrate, "kind", None) == "flat"
+                                 or substrate.__class__.__name__ == "Flat"):
         raise InputError("surface", surface, "'smooth' for a flat substrate object (give a grooved "
                          "substrate, or a catalogue name, for 'grooved')")
     return substrate
