@@ -51,7 +51,7 @@ def test_cli_page_has_every_command(site):
 
 
 def test_methods_and_benchmark_pages(site):
-    for tier in ("properties", "cap", "axisym", "mesh", "deviations"):
+    for tier in ("properties", "drops", "cap", "axisym", "mesh", "deviations"):
         assert (site / "methods" / f"{tier}.html").exists(), tier
     bench = (site / "benchmarks.html").read_text()
     assert "mixwet benchmark report" in bench
