@@ -92,6 +92,9 @@ def _write_extra_figures():
                    if p.relative_to(report).as_posix() not in shown)
     lines = [f"![{name}](../benchmarks/report/{name})\n\n`{name}`\n" for name in extra]
     text = ("## Other figures of the report\n\n" + "\n".join(lines)) if extra else ""
+    # other reports written beside report.md (e.g. a benchmark script's own Markdown page)
+    for md in sorted(p for p in report.glob("*.md") if p.name != "report.md"):
+        text += f"\n```{{include}} ../benchmarks/report/{md.name}\n:relative-images:\n```\n"
     path = DOCS / "_benchmark_figures.md"
     if not path.exists() or path.read_text() != text:
         path.write_text(text)
