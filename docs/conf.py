@@ -61,6 +61,7 @@ shutil.rmtree(DOCS / "generated", ignore_errors=True)
 
 # the API page, from the curated public API (mixwet._API: name -> defining module)
 _LAYERS = [("Properties", "mixwet.properties"), ("Drops: scenes, tiers and results", "mixwet.wetting"),
+           ("Scenes from the property layer", "mixwet.scenes"), ("Physics shared by the layers", "mixwet.physics"),
            ("Analysis", "mixwet.analysis"), ("Input and output", "mixwet.io"), ("Errors", "mixwet.errors")]
 
 
@@ -69,8 +70,10 @@ def _write_api():
              "The public API is ``mixwet.__all__``: every name below is importable as ``mixwet.<name>``.",
              "Units are SI unless a docstring says otherwise (contact angles in degrees).", ""]
     names = sorted(mixwet._API.items())
-    for title, prefix in _LAYERS:
-        mine = [n for n, mod in names if mod == prefix or mod.startswith(prefix + ".")]
+    placed = set()
+    for title, prefix in [*_LAYERS, ("Other", "")]:
+        mine = [n for n, mod in names if n not in placed and (not prefix or mod == prefix or mod.startswith(prefix + "."))]
+        placed.update(mine)
         if not mine:
             continue
         lines += [title, "-" * len(title), "", ".. currentmodule:: mixwet", "", ".. autosummary::",
