@@ -210,16 +210,6 @@ def _interp_rings(uv_c, s_c, uv_f):
     return (1 - t) * vals[k, idx] + t * vals[k + 1, idx]
 
 
-def _groove_mode(scene, grooves):
-    """"explicit" or "effective" for a grooved scene (see
-    :func:`.substrates.grooves.auto_mode` for what "auto" picks)."""
-    if grooves != "auto":
-        return grooves
-    from .substrates.grooves import auto_mode
-
-    return auto_mode(scene)
-
-
 def _groove_rings(scene, n1, delta=None):
     """(n1, line factor) meeting the explicit groove model's resolution floor
     (:func:`.substrates.grooves.explicit_resolution`)."""
@@ -394,20 +384,26 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
     gamma = float(scene.surface_tension)
     groove, line_factor = None, 1.0
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None:
-        asked, grooves = grooves, _groove_mode(scene, grooves)
-        from .substrates.grooves import effective_applies
+        if grooves == "auto":
+            # the choice and its margin (distance of the base radius from the explicit
+            # model's limit) go into extra["auto"]; where both models apply, auto falls back
+            # to the effective one if the explicit one cannot solve the scene (and says why)
+            from .substrates.grooves import auto_choice, effective_applies
 
-        if asked == "auto" and grooves == "explicit" and effective_applies(scene):
-            # where both models apply, auto falls back to the effective one if the
-            # explicit one cannot solve the scene (and says so in extra)
+            choice_ = auto_choice(scene)
             kw = dict(rings=rings, extrapolate=extrapolate, delta=delta, gtol=gtol,
                       maxiter=maxiter)
-            try:
-                return solve_mesh(scene, tol, grooves="explicit", **kw)
-            except ConvergenceError as e:
-                r = solve_mesh(scene, tol, grooves="effective", **kw)
-                return r.replace(extra=dict(r.extra, explicit_failure=str(e)),
-                                 wall_time=time.perf_counter() - t0)
+            more = {}
+            if choice_["mode"] == "explicit" and effective_applies(scene):
+                try:
+                    r = solve_mesh(scene, tol, grooves="explicit", **kw)
+                except ConvergenceError as e:
+                    r = solve_mesh(scene, tol, grooves="effective", **kw)
+                    more["explicit_failure"] = str(e)
+            else:
+                r = solve_mesh(scene, tol, grooves=choice_["mode"], **kw)
+            return r.replace(extra=dict(r.extra, auto=choice_, **more),
+                             wall_time=time.perf_counter() - t0)
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None \
             and grooves == "explicit":
         from .substrates.grooves import explicit_setup
@@ -522,6 +518,11 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         "extrapolated": bool(extrapolate),
         **wextra,
     }
+    if "continuation" in sols[0]["info"]:
+        # depth continuation of the first groove level: the steps and the fewest Newton
+        # iterations any step left unused (the margin by which the level converged)
+        extra["continuation"] = sols[0]["info"]["continuation"]
+        extra["continuation_margin"] = sols[0]["info"]["continuation_margin"]
     apar, aper = out["contact_angle_parallel"], out["contact_angle_perpendicular"]
     profile = None
     if scene_d["isotropic"]:

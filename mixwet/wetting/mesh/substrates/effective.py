@@ -225,9 +225,14 @@ def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
 def solve_grooved_effective(scene, tol, solve, **options):
     """Drop on a grooved substrate through the effective model (see the module text).
 
-    ``tol`` is floored at 1e-4. The width across is quantised by the pitch (the line sits
-    on a groove edge); ``extra["width_quantum"]`` = pitch / (4 b) says how coarse that
-    is. The model needs a base radius of at least 10 pitches (else ConvergenceError).
+    The mesh solves run at ``max(tol, TOL_FLOOR)``; the result is converged only if its
+    estimate meets the ``tol`` asked (``extra["tol_floor"]`` says when the floor applied).
+    The width across is quantised by the pitch (the line sits on a groove edge);
+    ``extra["width_quantum"]`` = pitch / (4 b) says how coarse that is. The error estimate
+    adds the band-edge uncertainty (:func:`band_edge_error`) to the mesh solve's own: the
+    edge is chosen by comparing a computed angle with the limit, so an error of that angle
+    can move the answer by whole edges. The model needs a base radius of at least 10
+    pitches (else ConvergenceError).
 
     ``solve(scene, tol, wall_override, **options)`` is the mesh solver; returns its
     DropResult with ``extra`` holding the band half-width, the Wenzel angle and beta.
@@ -235,7 +240,8 @@ def solve_grooved_effective(scene, tol, solve, **options):
     sub = scene.substrate
     if wicks(scene):
         return wicking_result(scene)
-    tol = max(float(tol), 1e-4)
+    tol_asked = float(tol)
+    tol = max(tol_asked, TOL_FLOOR)
     L = float(scene.volume) ** (1.0 / 3.0)
     cw = _wenzel_cos(scene)
     th_w = math.degrees(math.acos(cw))
@@ -341,8 +347,11 @@ def solve_grooved_effective(scene, tol, solve, **options):
     # change the answer, and the returned band is checked against the pinning condition
     off = sub.pitch / 4 if sub.profile == "sinusoidal" else sub.ridge_width / 2
 
+    edges = {}     # every solved edge j -> (theta_perp, result)
+
     def at_edge(j):
-        return theta_perp(j * sub.pitch + off, tol)
+        edges[j] = theta_perp(j * sub.pitch + off, tol)
+        return edges[j]
 
     if f_hi <= 0 and not deposited:
         j0 = round((edge_positions(sub, b_star) - off) / sub.pitch)
@@ -357,18 +366,99 @@ def solve_grooved_effective(scene, tol, solve, **options):
                                     slope if slope is not None and slope < 0 else None)
         refinement = "edge search: " + search
         b = j * sub.pitch + off
+        band = band_edge_error(edges[j], edges[j - 1], lim)
     else:
         refinement = "none (as deposited)" if deposited else "none (band does not bind)"
         b = edge_positions(sub, b_star)
         r = _solve_band(solve, scene, tol, band_wall(scene, b, L), th_w, b, a_w, **options)
+        band = {"angle_error_deg": _angle_error(r), "uncertain_edges": 0,
+                "per_edge": 0.0, "estimate": 0.0}
     quantum = 0.5 * sub.pitch / (2 * b)
+    mesh_err = float(r.error_estimate)
+    err = mesh_err + band["estimate"]
     extra = dict(r.extra, grooves="effective", band_half_width_m=b, wenzel_angle_deg=th_w,
+                 mesh_error_estimate=mesh_err, band_edge=band,
+                 tol_floor=TOL_FLOOR if tol_asked < TOL_FLOOR else None,
                  groove_slope_deg=groove_slope_deg(sub), pinning_limit_deg=lim,
                  roughness=sub.roughness, band_unconstrained=bool(f_hi > 0),
                  pinning="as-deposited (Young cap width)" if deposited else "Gibbs limit",
                  width_quantum=quantum, band_refinement=refinement,
                  rivulet_limit_deg=rivulet_limit_deg(th_w))
-    return r.replace(extra=extra)
+    return r.replace(extra=extra, error_estimate=err, converged=bool(err <= tol_asked))
+
+
+def _angle_error(r) -> float:
+    """Error estimate of a solve's extrapolated angle across [deg].
+
+    From the raw angles of the levels n/2, n, 2n (O(h)): Roache's three-grid GCI with the
+    observed order p = log2(d01 / d12) clipped to [0.5, 1] (the raw angle's order is 1;
+    a sequence whose differences grow is outside the asymptotic range and gets p = 0.5),
+    1.25 |d12| / (2^p - 1), and at least the distance between the three-level fit and the
+    two-level linear extrapolation 2 a_2n - a_n. Two levels: 3 |d| (Fs = 3, p = 1).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> r = NS(extra={"raw": {"contact_angle_perpendicular": [117.64, 117.75, 118.58]}},
+    ...        contact_angle_perpendicular=119.92)
+    >>> round(_angle_error(r), 2)
+    2.51
+    """
+    a = np.asarray(r.extra["raw"]["contact_angle_perpendicular"], float)
+    if len(a) < 3:
+        return float(3.0 * abs(a[-1] - a[-2]))
+    d01, d12 = a[1] - a[0], a[2] - a[1]
+    if d12 == 0.0:
+        p = 1.0
+    elif d01 * d12 <= 0:
+        p = 0.5
+    else:
+        p = min(max(math.log2(abs(d01 / d12)), 0.5), 1.0)
+    gci = 1.25 * abs(d12) / (2.0 ** p - 1.0)
+    return float(max(gci, abs(r.contact_angle_perpendicular - (2 * a[2] - a[1]))))
+
+
+# solves of the band search run at no finer tolerance than this: a finer tol asked of the
+# model still runs at it and the result says converged=False if its estimate misses tol
+TOL_FLOOR = 1e-4
+_BAND_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height",
+              "contact_area", "energy")
+
+
+def band_edge_error(at_hi, at_lo, lim) -> dict:
+    """Uncertainty of the outputs from the choice of the pinning edge [-].
+
+    The answer is the edge j with theta(j) <= lim < theta(j - 1); each theta carries an
+    error dtheta (:func:`_angle_error`). Where both lie further from the limit than their
+    errors, the edge is certain. Otherwise the true edge may lie up to
+    k = ceil(max(dtheta) / s) edges away, s = theta(j - 1) - theta(j) the angle step per
+    edge, and the estimate is k times the largest relative change of an output between the
+    two edges (base diameters, height, contact area, energy).
+
+    Parameters
+    ----------
+    at_hi, at_lo : (float, DropResult)
+        The angle across [deg] and the solve at edges j and j - 1.
+    lim : float
+        The pinning limit [deg].
+
+    Returns
+    -------
+    dict
+        ``angle_error_deg``, ``uncertain_edges`` (k), ``per_edge`` (the relative change per
+        edge) and ``estimate`` (k per_edge) [-].
+    """
+    (th_hi, r_hi), (th_lo, r_lo) = at_hi, at_lo
+    e_hi, e_lo = _angle_error(r_hi), _angle_error(r_lo)
+    per_edge = max(abs(getattr(r_hi, k) / getattr(r_lo, k) - 1.0) for k in _BAND_KEYS)
+    step = th_lo - th_hi
+    if th_hi + e_hi <= lim < th_lo - e_lo:
+        k = 0
+    else:
+        k = math.ceil(max(e_hi, e_lo) / step) if step > 0 else math.inf
+    est = k * per_edge if k else 0.0
+    return {"angle_error_deg": max(e_hi, e_lo), "uncertain_edges": k, "per_edge": per_edge,
+            "estimate": float(est)}
 
 
 

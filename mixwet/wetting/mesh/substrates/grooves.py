@@ -276,12 +276,26 @@ def effective_applies(scene) -> bool:
     return cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w)) >= 10 * sub.pitch
 
 
+def auto_choice(scene) -> dict:
+    """Auto's choice for a grooved scene and its margin.
+
+    Returns ``{"mode", "base_radius_pitches", "limit_pitches", "margin"}``: the Young-cap
+    base radius in pitches [-], the explicit model's limit AUTO_EXPLICIT_PITCHES [-], and
+    the relative distance from it, ``|radius / limit - 1|`` [-]. The choice depends on the
+    scene's geometry alone (closed forms, no solve), so round-off changes it only for a
+    scene within ~1e-15 of the limit, which the margin shows.
+    """
+    sub = scene.substrate
+    lim = AUTO_EXPLICIT_PITCHES[sub.profile]
+    a = _base_radius(scene) / sub.pitch
+    return {"mode": "explicit" if a <= lim else "effective", "base_radius_pitches": a,
+            "limit_pitches": lim, "margin": abs(a / lim - 1.0)}
+
+
 def auto_mode(scene) -> str:
     """"explicit" for drops of base radius up to AUTO_EXPLICIT_PITCHES pitches, else
-    "effective"."""
-    sub = scene.substrate
-    return ("explicit" if _base_radius(scene) <= AUTO_EXPLICIT_PITCHES[sub.profile] * sub.pitch
-            else "effective")
+    "effective" (:func:`auto_choice`)."""
+    return auto_choice(scene)["mode"]
 
 
 # contact-line vertices per groove crossing on the coarsest level (4 was tried at 200
@@ -342,37 +356,74 @@ def laid_on(mesh, groove):
     return X
 
 
-# depth continuation of the first level of wide drops: depth fractions 1/16, 1/8, .., 1
-_CONTINUATION = (0.25, 0.5, 0.75, 1.0)
+# depth continuation of the first level of wide drops. A step is accepted only if Newton
+# converges from the previous minimum within _STEP_BUDGET iterations: then the start lies in
+# the quadratic basin of the continued minimum and the line stays on one branch. A step that
+# needs more is retried at half the depth increment (from the same minimum), one that
+# converges within _EASY_STEP iterations doubles the next increment. Measured (200 grooves
+# wide, depth/pitch 0.05, 20 graded rings): the fixed steps 1/4, 1/2, 3/4, 1 stalled at 1/4
+# on an AMD EPYC (residual 6e-4 rising to 1.9e-3 after 60 iterations, the same commit
+# converged on an Intel Xeon: the outcome hung on round-off); steps 1/16, 1/8, 1/4, 1/2, 1
+# took 12, 7, 6, 8, 13 iterations.
+_FIRST_STEP = 1.0 / 16.0
+_MIN_STEP = 1.0 / 512.0
+_STEP_BUDGET = 20
+_EASY_STEP = 10
 
 
 def solve_by_depth_continuation(make_problem, groove, options):
-    """First (coarsest) level of a wide drop: Newton from the cap laid onto the full-depth
-    grooves was measured to stall (100 and 200 grooves wide, depth/pitch 0.1: residual
-    1e-2 and 7e-2 after 60 iterations), the contact line's hundreds of vertices each
-    starting anywhere on a groove flank. The depth is raised instead through the fractions
-    _CONTINUATION (doubling), each solve starting from the previous minimum, so the
-    line follows one branch of minima from the flat Wenzel cap (at depth -> 0 the Wenzel
-    cap is the minimum). Returns (problem, s, pressure, info) at the full depth, info
-    counting the Newton iterations of all steps.
+    """First (coarsest) level of a wide drop, by continuation in the groove depth.
+
+    Newton from the cap laid onto the full-depth grooves was measured to stall (100 and 200
+    grooves wide, depth/pitch 0.1: residual 1e-2 and 7e-2 after 60 iterations), the contact
+    line's hundreds of vertices each starting anywhere on a groove flank. The depth is
+    raised instead from the flat Wenzel cap (the minimum at depth -> 0) in steps from
+    _FIRST_STEP, each solve starting from the previous minimum; a step Newton does not
+    finish within _STEP_BUDGET iterations is halved (down to _MIN_STEP), one it finishes
+    within _EASY_STEP doubles the next. So the line follows one branch of minima, and
+    whether the level converges does not hang on a Newton solve at the edge of its
+    budget. Returns (problem, s, pressure, info) at the full depth; info counts the Newton
+    iterations of all steps and lists the steps as ``continuation`` [(depth fraction,
+    iterations)] and ``continuation_margin``, the fewest iterations any accepted step left
+    unused in its budget [-].
 
     Raises
     ------
     ConvergenceError
-        From the step that failed, its state saying which (``depth_fraction``).
+        When a step would fall below _MIN_STEP; its state says at which depth fraction.
     """
+    from ....errors import ConvergenceError
     from ..newton import minimise
 
-    s, its, hist = None, 0, []
-    for t in _CONTINUATION:
-        g = groove if t == 1.0 else groove.scaled(t)
+    s, t, dt, its, hist, steps, failed = None, 0.0, _FIRST_STEP, 0, [], [], 0
+    budget = min(_STEP_BUDGET, int(options["maxiter"]))
+    while t < 1.0:
+        t_try = min(1.0, t + dt)
+        g = groove if t_try == 1.0 else groove.scaled(t_try)
         prob = make_problem(g)
-        st = dict(options.get("state") or {}, depth_fraction=t)
-        s, p, info = minimise(prob, s, gtol=options["gtol"], maxiter=options["maxiter"],
-                              state=st)
+        st = dict(options.get("state") or {}, depth_fraction=t_try)
+        try:
+            s_new, p, info = minimise(prob, s, gtol=options["gtol"], maxiter=budget, state=st)
+        except ConvergenceError as e:
+            its += e.iterations
+            failed += 1
+            dt *= 0.5
+            if dt < _MIN_STEP:
+                raise ConvergenceError(
+                    f"explicit grooves: depth continuation stalled at depth fraction {t:.4g} "
+                    f"(no step >= {_MIN_STEP:g} converged within {budget} Newton iterations)",
+                    its, e.residual, dict(e.state, depth_fraction=t, continuation=steps)
+                ) from None
+            continue
+        s, t = s_new, t_try
         its += info["iterations"]
         hist += info["history"]
-    return prob, s, p, dict(info, iterations=its, history=hist)
+        steps.append((t, info["iterations"]))
+        if info["iterations"] <= _EASY_STEP:
+            dt *= 2.0
+    margin = budget - max(k for _, k in steps)
+    return prob, s, p, dict(info, iterations=its, history=hist, continuation=steps,
+                            continuation_margin=margin, continuation_retries=failed)
 
 
 def no_maintenance(q):
