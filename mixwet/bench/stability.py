@@ -15,8 +15,14 @@ Each case ends in exactly one of these outcomes:
 
 The error of each case is measured against a reference of the same scene: the axisymmetric
 tier at ``tol = 1e-10`` for flat substrates (exact for rho g = 0, where it must equal the
-closed-form cap). Striped and grooved scenes have no independent reference here, so their
-error column is the tier's own estimate (marked ``estimate``).
+closed-form cap). Striped and grooved scenes have no closed-form reference; they are solved
+again at the next finer resolution (the middle ring count doubled, the same groove model),
+and the error column is the change (marked ``finer solve``). Each such case records
+whether its own estimate bounded that change (``estimate_held``), which the summary counts.
+
+:func:`seed_cases` adds the seed's grooved scene: a 9 uL drop of methanol + ethanol (0 to
+100 %, tension and density from mixwet's property layer at 298.15 K) on the catalogue's
+``grooved-polycarbonate`` at Young angles 20 to 90 deg.
 
 :func:`run_grid` runs the grid, :func:`summary_table` renders the per-tier Markdown table
 that both the benchmark report and ``tests/stress`` use.
@@ -28,7 +34,7 @@ import math
 import time
 from dataclasses import asdict, dataclass, field
 
-__all__ = ["Case", "grid_cases", "run_case", "run_grid", "summarize", "summary_table", "OUTCOMES"]
+__all__ = ["Case", "grid_scene", "grid_cases", "seed_cases", "run_case", "run_grid", "summarize", "summary_table", "OUTCOMES"]
 
 OUTCOMES = ("converged", "flagged", "ConvergenceError", "rejected", "NaN", "exception")
 FAILURES = ("NaN", "exception")
@@ -72,6 +78,11 @@ class Case:
         The error message for ConvergenceError / rejected / exception outcomes.
     has_state : bool
         For ConvergenceError: whether the exception carried a non-empty state.
+    estimate : float or None
+        The tier's own error estimate [-].
+    estimate_held : bool or None
+        Whether the estimate bounded the change to the finer solve (patterned substrates;
+        None where there was none).
     """
 
     tier: str
@@ -87,15 +98,29 @@ class Case:
     seconds: float = 0.0
     message: str = ""
     has_state: bool = False
+    estimate: float | None = None
+    estimate_held: bool | None = None
     _sub: object = field(default=None, repr=False)
+    _scene: object = field(default=None, repr=False)
 
     def as_row(self) -> dict:
         d = asdict(self)
         d.pop("_sub")
+        d.pop("_scene")
         return d
 
 
-def _scene(theta, bond, V, sub=None):
+def grid_scene(theta, bond, V, sub=None):
+    """The grid's scene: a water-like drop (GAMMA, RHO) of volume ``V`` [m^3], Young angle
+    ``theta`` [deg] and Bond number ``bond`` [-] (gravity set to match), on ``sub`` (flat
+    if None). The scene builder of the stability tests (tests/stress, tests/mesh).
+
+    Examples
+    --------
+    >>> sc = grid_scene(60.0, 1.0, 1e-9)
+    >>> round(float(sc.bond_number), 12)
+    1.0
+    """
     from ..wetting.scene import Scene
 
     g = bond * GAMMA / (RHO * V ** (2.0 / 3.0))
@@ -166,6 +191,32 @@ def grid_cases(size: str = "small") -> list[Case]:
     return cases
 
 
+def seed_cases(size: str = "small") -> list[Case]:
+    """The seed's grooved scene: 9 uL of methanol + ethanol on ``grooved-polycarbonate``.
+
+    Tension and density from :meth:`mixwet.wetting.scene.Scene.from_mixture` (ideal mixing,
+    298.15 K, methanol mole fraction ``x``); the Young angle is the grid's parameter
+    (20 to 90 deg), replacing the property layer's estimate. ``"small"``: two cases
+    (ethanol at 20 deg, where the grooves wick, and methanol at 70 deg: the effective
+    model, ~30 s and ~2 min for the finer solve); ``"full"``: x = 0, 0.5, 1 at 20, 45, 70,
+    90 deg. Cases run at the mesh tier's default tol 1e-3.
+    """
+    from ..wetting.scene import Scene
+
+    if size not in ("small", "full"):
+        raise ValueError(f"size must be 'small' or 'full', not {size!r}")
+    pts = ([(0.0, 20.0), (1.0, 70.0)] if size == "small" else
+           [(x, th) for x in (0.0, 0.5, 1.0) for th in (20.0, 45.0, 70.0, 90.0)])
+    cases = []
+    for x, th in pts:
+        sc = Scene.from_mixture("methanol-ethanol", x, 298.15, "grooved-polycarbonate",
+                                volume=9e-9).replace(contact_angle=th)
+        cases.append(Case("mesh", th, float(sc.bond_number), 9e-9,
+                          f"seed grooved(grooved-polycarbonate, x_methanol={x:g})", 1e-3,
+                          _sub=sc.substrate, _scene=sc))
+    return cases
+
+
 _REF_CACHE: dict = {}
 
 
@@ -174,7 +225,7 @@ def _reference(theta, bond, V):
 
     key = (theta, bond, V)
     if key not in _REF_CACHE:
-        _REF_CACHE[key] = solve_axisym(_scene(theta, bond, V), tol=1e-10)
+        _REF_CACHE[key] = solve_axisym(grid_scene(theta, bond, V), tol=1e-10)
     return _REF_CACHE[key]
 
 
@@ -188,8 +239,10 @@ def run_case(case: Case) -> Case:
     from ..wetting.solve import solve
 
     t0 = time.perf_counter()
+    scene = case._scene if case._scene is not None else grid_scene(case.theta, case.bond,
+                                                                    case.volume, case._sub)
     try:
-        r = solve(_scene(case.theta, case.bond, case.volume, case._sub), method=case.tier, tol=case.tol)
+        r = solve(scene, method=case.tier, tol=case.tol)
     except ConvergenceError as e:
         case.seconds = time.perf_counter() - t0
         case.outcome, case.iterations, case.message = "ConvergenceError", int(e.iterations), str(e)
@@ -211,18 +264,46 @@ def run_case(case: Case) -> Case:
         case.message = "non-finite fields: " + ", ".join(bad)
         return case
     case.outcome = "converged" if r.converged else "flagged"
+    case.estimate = float(r.error_estimate)
     if case._sub is None:
         ref = _reference(case.theta, case.bond, case.volume)
         case.error = max(abs(r.base_diameter / ref.base_diameter - 1.0), abs(r.height / ref.height - 1.0))
         case.error_kind = "reference"
     else:
-        case.error, case.error_kind = float(r.error_estimate), "estimate"
+        _against_finer(case, scene, r)
     return case
 
 
-def run_grid(size: str = "small") -> list[Case]:
-    """Run :func:`grid_cases` (``size``) and return the cases with their outcomes."""
-    return [run_case(c) for c in grid_cases(size)]
+# outputs compared with the finer solve (geometric outputs the mesh estimate covers)
+_FINER_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height")
+
+
+def _against_finer(case, scene, r):
+    """Solve a patterned scene again with the middle ring count doubled (same groove model)
+    and record the change and whether the estimate bounded it."""
+    from ..errors import MixwetError
+    from ..wetting.solve import solve
+
+    levels = r.extra.get("levels")
+    if r.tier != "mesh" or not levels:      # e.g. grooves that wick: no mesh solve
+        return
+    kw = {"rings": 2 * int(levels[1])}
+    if "grooves" in r.extra:
+        kw["grooves"] = r.extra["grooves"]
+    try:
+        f = solve(scene, method="mesh", tol=case.tol, **kw)
+    except MixwetError as e:
+        case.message = f"finer solve failed: {type(e).__name__}: {e}"
+        return
+    case.error = max(abs(getattr(r, k) / getattr(f, k) - 1.0) for k in _FINER_KEYS)
+    case.error_kind = "finer solve"
+    case.estimate_held = bool(case.error <= case.estimate)
+
+
+def run_grid(size: str = "small", seed: bool = False) -> list[Case]:
+    """Run :func:`grid_cases` (``size``), and :func:`seed_cases` (``size``) if ``seed``;
+    return the cases with their outcomes."""
+    return [run_case(c) for c in grid_cases(size) + (seed_cases(size) if seed else [])]
 
 
 def summarize(cases) -> list[dict]:
@@ -244,6 +325,12 @@ def summarize(cases) -> list[dict]:
             # converged=True yet the error (against the reference, or the tier's own estimate)
             # exceeds the tolerance asked for; 1e-9 is the reference's own resolution
             "over_tol": sum(c.error > max(c.tol, 1e-9) for c in conv),
+            # converged=True with the tier's own estimate above tol (must be none)
+            "estimate_over_tol": sum(c.estimate is not None and c.estimate > c.tol
+                                     for c in cs if c.outcome == "converged"),
+            # cases checked against a finer solve, and how often the estimate bounded it
+            "finer_checked": sum(c.estimate_held is not None for c in cs),
+            "estimate_held": sum(bool(c.estimate_held) for c in cs),
             "iterations_median": its[len(its) // 2] if its else None,
             "iterations_max": its[-1] if its else None,
             "error_median": errs[len(errs) // 2] if errs else None,
@@ -274,14 +361,19 @@ def summary_table(cases) -> str:
     rows = summarize(cases)
     out = ["| tier | theta [deg] | Bo | V [m^3] | cases | converged | flagged (converged=False) | "
            "ConvergenceError | rejected input | NaN | other exception | converged but error > tol | "
-           "iterations median/max | "
+           "converged but estimate > tol | estimate held (vs finer solve) | iterations median/max | "
            "error median | error max | error vs | tol | slowest [s] |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        held = f"{r['estimate_held']}/{r['finer_checked']}" if r["finer_checked"] else "-"
         out.append(
             f"| {r['tier']} | {r['thetas']} | {r['bonds']} | {r['volumes']} | {r['cases']} | "
             f"{r['converged']} | {r['flagged']} | {r['ConvergenceError']} | {r['rejected']} | {r['NaN']} | "
-            f"{r['exception']} | {r['over_tol']} | {_g(r['iterations_median'], '{:d}')}/{_g(r['iterations_max'], '{:d}')} | "
+            f"{r['exception']} | {r['over_tol']} | {r['estimate_over_tol']} | "
+            f"{held} | {_g(r['iterations_median'], '{:d}')}/{_g(r['iterations_max'], '{:d}')} | "
             f"{_g(r['error_median'])} | {_g(r['error_max'])} | {r['error_kind']} | {r['tol']} | "
             f"{r['seconds_max']:.3g} |")
     return "\n".join(out)
+
+
+_scene = grid_scene   # the benchmark runner's name for it (benchmarks/runner.py)

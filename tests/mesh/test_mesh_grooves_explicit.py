@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from mixwet.bench.stability import _scene
+from mixwet.bench.stability import grid_scene as _scene
 from mixwet.errors import ConvergenceError
 from mixwet.wetting.mesh import solve_mesh
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile, cap_radius

@@ -61,8 +61,44 @@ def test_flagged_caps_really_miss_the_tolerance(grid):
 
 def test_converged_means_estimate_within_tol(grid):
     for c in grid:
-        if c.outcome == "converged" and c.error_kind == "estimate":
+        if c.outcome == "converged":
+            assert c.estimate is not None and c.estimate <= c.tol, c.as_row()
+    assert all(r["estimate_over_tol"] == 0 for r in summarize(grid))
+
+
+def test_patterned_results_hold_against_a_finer_solve(grid):
+    # striped and grooved cases are solved again with the middle ring count doubled: a
+    # converged result may not differ from it by more than tol, and its estimate must bound
+    # the change (measured on the small grid: see the report's "estimate held" column)
+    checked = [c for c in grid if c.error_kind == "finer solve"]
+    assert len(checked) == 5    # 2 striped + 3 grooved, all solved twice
+    for c in checked:
+        if c.outcome == "converged":
             assert c.error <= c.tol, c.as_row()
+        assert c.estimate_held, c.as_row()
+    rows = {r["tier"]: r for r in summarize(grid)}
+    assert rows["mesh (grooved)"]["finer_checked"] == rows["mesh (grooved)"]["estimate_held"] == 3
+
+
+@pytest.mark.slow
+def test_seed_grooved_scene_against_a_finer_solve():
+    # the seed's scene (9 uL methanol + ethanol on grooved-polycarbonate): ethanol at 20 deg
+    # wicks (r cos theta_Y >= 1: the "spreads" result, nothing to refine); methanol at 70 deg
+    # is the effective model, whose band edge at tol 1e-3 used to move by 8 grooves on the
+    # finer mesh (d_perp 2.0298 -> 2.0044 mm, 1.25 %, with converged=True and estimate
+    # 4.1e-4). Converged or not, the estimate must now bound the change to the finer solve.
+    from mixwet.bench.stability import run_case, seed_cases
+
+    cases = [run_case(c) for c in seed_cases("small")]
+    assert [c.outcome for c in cases if c.outcome in FAILURES] == []
+    for c in cases:
+        if c.outcome == "converged":
+            assert c.estimate <= c.tol, c.as_row()
+        if c.error_kind == "finer solve":
+            assert c.estimate_held, c.as_row()
+            if c.outcome == "converged":
+                assert c.error <= c.tol, c.as_row()
+    assert any(c.error_kind == "finer solve" for c in cases)
 
 
 def test_rectangular_grooves_too_coarse_for_the_effective_model_is_not_converged():

@@ -402,7 +402,7 @@ def _angle_error(r) -> float:
     >>> r = NS(extra={"raw": {"contact_angle_perpendicular": [117.64, 117.75, 118.58]}},
     ...        contact_angle_perpendicular=119.92)
     >>> round(_angle_error(r), 2)
-    2.51
+    2.5
     """
     a = np.asarray(r.extra["raw"]["contact_angle_perpendicular"], float)
     if len(a) < 3:
