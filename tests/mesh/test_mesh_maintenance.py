@@ -194,3 +194,67 @@ def test_effective_band_is_stable_under_round_off(monkeypatch):
     assert a.contact_angle_perpendicular <= a.extra["pinning_limit_deg"]
     assert a.extra["band_refinement"].startswith("edge search")
     assert math.isfinite(a.error_estimate)
+
+
+# --- the effective model's estimate: band-edge uncertainty, no silent tolerance floor ------
+
+class _Fake:
+    """A band solve's result as the effective model reads it (synthetic numbers): the
+    angle across falls by 0.13 deg per groove edge (as measured on the catalogue CD-R
+    drop), the raw angles of the three levels approach it by ``spread`` [deg]."""
+
+    def __init__(self, b, spread, est, pitch):
+        self.contact_angle_perpendicular = 120.0 - 0.13 * (b - 1e-3) / pitch
+        a = self.contact_angle_perpendicular
+        self.extra = {"raw": {"contact_angle_perpendicular": [a - 4 * spread, a - 2 * spread,
+                                                              a - spread]},
+                      "levels": [20, 40, 80]}
+        self.base_diameter_perpendicular = 2 * b
+        self.base_diameter_parallel = 1.1e-5 / b
+        self.height, self.contact_area, self.energy = 1e-3, 7e-6 * (b / 1e-3), 1e-7
+        self.error_estimate, self.reason = est, "requested"
+
+    def replace(self, **kw):
+        for k, v in kw.items():
+            setattr(self, k, v)
+        return self
+
+
+def _effective_with(monkeypatch, spread, tol, est=3.5e-5):
+    from mixwet.properties.substrates import load_substrate
+    from mixwet.wetting.mesh.substrates import effective
+
+    sub = load_substrate("grooved-polycarbonate").geometry
+    sc = Scene(volume=9e-9, surface_tension=0.022, contact_angle=70.0, density=785.0,
+               substrate=sub)
+    monkeypatch.setattr(effective, "_solve_band", lambda solve, scene, t, wall, th_w, b, a_w,
+                        **o: _Fake(b, spread, est, sub.pitch))
+    return effective.solve_grooved_effective(sc, tol, None)
+
+
+def test_effective_estimate_covers_an_uncertain_band_edge(monkeypatch):
+    # raw angles still moving by 0.25 deg between the two finest levels: the edge is
+    # uncertain by several grooves, each worth pitch / b = 1.6e-3 of the width across, so
+    # the result may not say converged at tol 1e-3 (it used to: estimate 3.5e-5)
+    r = _effective_with(monkeypatch, 0.25, 1e-3)
+    band = r.extra["band_edge"]
+    assert band["uncertain_edges"] >= 2 and band["per_edge"] > 1.5e-3
+    assert r.error_estimate >= band["uncertain_edges"] * band["per_edge"]
+    assert not r.converged and "pinning edge uncertain" in r.reason
+
+
+def test_effective_certain_edge_keeps_the_mesh_estimate(monkeypatch):
+    # raw angles settled (1e-6 deg): the edge is certain and the estimate is the mesh one
+    r = _effective_with(monkeypatch, 1e-6, 1e-3)
+    assert r.extra["band_edge"]["uncertain_edges"] == 0
+    assert r.error_estimate == pytest.approx(3.5e-5) and r.converged
+    assert r.extra["tol_floor"] is None
+
+
+def test_effective_tol_below_the_floor_is_not_converged(monkeypatch):
+    # the band solves run at tol >= 1e-4; asked for 1e-6, the result says so
+    from mixwet.wetting.mesh.substrates.effective import TOL_FLOOR
+
+    r = _effective_with(monkeypatch, 1e-6, 1e-6)
+    assert r.extra["tol_floor"] == TOL_FLOOR == 1e-4
+    assert not r.converged and r.error_estimate > 1e-6 and "floor" in r.reason

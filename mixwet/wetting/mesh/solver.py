@@ -339,7 +339,8 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         (:mod:`mixwet.wetting.mesh.substrates.effective`); "auto" takes explicit for
         drops of base radius up to 100 pitches (sinusoids) or 10 pitches (rectangular),
         falling back to effective where both apply and the explicit solve fails
-        (``extra["explicit_failure"]`` then says why).
+        (``extra["explicit_failure"]`` then says why); ``extra["auto"]`` records the
+        choice and its margin (:func:`.substrates.grooves.auto_choice`).
 
     Returns
     -------

@@ -384,7 +384,13 @@ def solve_grooved_effective(scene, tol, solve, **options):
                  pinning="as-deposited (Young cap width)" if deposited else "Gibbs limit",
                  width_quantum=quantum, band_refinement=refinement,
                  rivulet_limit_deg=rivulet_limit_deg(th_w))
-    return r.replace(extra=extra, error_estimate=err, converged=bool(err <= tol_asked))
+    ok = bool(err <= tol_asked)
+    reason = r.reason if ok else (
+        f"effective groove model: error estimate {err:.2g} above tol {tol_asked:g} (mesh "
+        f"{mesh_err:.2g}; the pinning edge uncertain by {band['uncertain_edges']} grooves, "
+        f"the angle across known to {band['angle_error_deg']:.2g} deg"
+        + (f"; band solves at the floor tol {TOL_FLOOR:g})" if tol_asked < TOL_FLOOR else ")"))
+    return r.replace(extra=extra, error_estimate=err, converged=ok, reason=reason)
 
 
 def _angle_error(r) -> float:
