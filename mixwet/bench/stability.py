@@ -16,8 +16,8 @@ Each case ends in exactly one of these outcomes:
 The error of each case is measured against a reference of the same scene: the axisymmetric
 tier at ``tol = 1e-10`` for flat substrates (exact for rho g = 0, where it must equal the
 closed-form cap). Striped and grooved scenes have no closed-form reference; they are solved
-again at the next finer resolution (the middle ring count doubled, the same groove model),
-and the error column is the change (marked ``finer solve``). Each such case records
+again at a finer resolution (at least twice the rings, the same groove model: see
+:func:`_against_finer`), and the error column is the change (marked ``finer solve``). Each such case records
 whether its own estimate bounded that change (``estimate_held``), which the summary counts.
 
 :func:`seed_cases` adds the seed's grooved scene: a 9 uL drop of methanol + ethanol (0 to
@@ -279,19 +279,29 @@ _FINER_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height"
 
 
 def _against_finer(case, scene, r):
-    """Solve a patterned scene again with the middle ring count doubled (same groove model)
-    and record the change and whether the estimate bounded it."""
+    """Solve a patterned scene again at a finer resolution (same groove model) and record
+    the change and whether the estimate bounded it.
+
+    The finer solve: for the effective groove model, the middle ring count doubled (its
+    band solves at fixed rings); otherwise the tier's own level loop asked for half the
+    estimate, so that it doubles the rings at least once and lays each new groove level on
+    the coarser solution, as the first solve did (a fixed ``rings`` would start the coarsest
+    level from the round cap, which deep grooves do not survive on 20 rings).
+    """
     from ..errors import MixwetError
     from ..wetting.solve import solve
 
     levels = r.extra.get("levels")
     if r.tier != "mesh" or not levels:      # e.g. grooves that wick: no mesh solve
         return
-    kw = {"rings": 2 * int(levels[1])}
-    if "grooves" in r.extra:
-        kw["grooves"] = r.extra["grooves"]
+    if r.extra.get("grooves") == "effective":
+        kw = {"rings": 2 * int(levels[1]), "tol": case.tol, "grooves": "effective"}
+    else:
+        kw = {"tol": 0.5 * min(case.tol, r.error_estimate)}
+        if "grooves" in r.extra:
+            kw["grooves"] = r.extra["grooves"]
     try:
-        f = solve(scene, method="mesh", tol=case.tol, **kw)
+        f = solve(scene, method="mesh", **kw)
     except MixwetError as e:
         case.message = f"finer solve failed: {type(e).__name__}: {e}"
         return

@@ -67,7 +67,7 @@ def test_converged_means_estimate_within_tol(grid):
 
 
 def test_patterned_results_hold_against_a_finer_solve(grid):
-    # striped and grooved cases are solved again with the middle ring count doubled: a
+    # striped and grooved cases are solved again with at least twice the rings: a
     # converged result may not differ from it by more than tol, and its estimate must bound
     # the change (measured on the small grid: see the report's "estimate held" column)
     checked = [c for c in grid if c.error_kind == "finer solve"]

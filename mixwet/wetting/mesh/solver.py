@@ -480,10 +480,13 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         spoke = () if scene_d["isotropic"] or not all(s.get("hex", False) for s in lv) else (
             "base_diameter_parallel",)
         keys, best, err_vec, raw = _extrapolate(lv, levels, extrapolate, spoke)
-        if scene_d.get("groove") is not None:
+        if scene_d.get("groove") is not None or isinstance(scene.substrate, Striped):
+            # lines pinned at groove or stripe edges: levels need not converge like h^2
             from .substrates.grooves import observed_order_error
 
-            err_vec = observed_order_error(raw, err_vec, keys)
+            err_vec = observed_order_error(raw, err_vec, keys, skip=spoke,
+                                           below=math.inf if scene_d.get("groove") is not None
+                                           else 1.5)
         err = _estimate(keys, best, err_vec)
         if err <= tol or rings is not None:
             break

@@ -142,14 +142,18 @@ def check_start(X, T, D, state):
             "follow)", 0, float(q["min_quality"]), dict(state, quality=q))
 
 
-def observed_order_error(raw, err_vec, keys):
-    """Raise the error estimate where the levels do not converge like h^2 (explicit grooves).
+def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
+    """Raise the error estimate where the levels do not converge like h^2 (explicit grooves
+    and chemical stripes).
 
     The solver's estimate assumes the h^2 law of linear elements. On grooves the contact
     line follows terraces and steps whose positions can shift between levels, and the raw
     values were measured to change by the same amount at every doubling (depth/pitch 0.2,
     20 grooves wide: the base diameter along the grooves by 1.5e-3 per doubling from 56 to
-    224 rings), where an h^2 extrapolation means nothing. From the three levels
+    224 rings), where an h^2 extrapolation means nothing. On stripes the line pins at the
+    smoothed stripe edges alike: the stability grid's striped case (stripes at 120 deg,
+    width/period 0.3, tol 1e-2) had an h^2 estimate of 9.7e-4 while the solve with twice
+    the rings differed by 1.7e-3 (contact area; this estimate: 4.5e-3). From the three levels
     n/2, n, 2n with differences d01 = r_n - r_n/2 and d12 = r_2n - r_n the observed order
     is p = log2(d01 / d12); where it falls below 2 the estimate becomes Roache's
     three-grid GCI with that order, 1.25 |d12| / (2^p - 1) (p floored at 0.5), and for an
@@ -165,6 +169,15 @@ def observed_order_error(raw, err_vec, keys):
     keys : list of str
         Output names; the contact angles (O(h) by design) and the volume (exact) are left
         alone.
+    skip : tuple of str
+        Further outputs left alone: those the solver already fits with their own law (the
+        spoke diameter, (1, h^2, h^2 ln h), whose estimate was measured 10-37x the true
+        error on the striped benchmark scene).
+    below : float
+        Raise only outputs whose observed order is below this (default: all). For stripes
+        1.5: a sequence near the h^2 law (measured p = 1.9 for the apex height of the
+        striped benchmark scene, whose extrapolated error was 1e-5) is left to the
+        extrapolation, whose error is far below the raw level's that the GCI measures.
 
     Examples
     --------
@@ -180,7 +193,7 @@ def observed_order_error(raw, err_vec, keys):
     d01, d12 = raw[1] - raw[0], raw[2] - raw[1]
     scale = np.maximum(np.abs(raw).max(0), 1e-300)
     for j, k in enumerate(keys):
-        if k.startswith("contact_angle") or k == "volume":
+        if k.startswith("contact_angle") or k == "volume" or k in skip:
             continue
         a, b = d01[j], d12[j]
         if max(abs(a), abs(b)) <= 1e-12 * scale[j]:
@@ -189,6 +202,8 @@ def observed_order_error(raw, err_vec, keys):
             e = max(abs(a), abs(b))
         else:
             p = math.log2(abs(a) / abs(b)) if b != 0 else 2.0
+            if p >= below:
+                continue
             p = min(max(p, 0.5), 2.0)
             e = 1.25 * abs(b) / (2.0 ** p - 1.0)
         out[j] = max(out[j], e)
