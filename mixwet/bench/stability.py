@@ -310,9 +310,12 @@ def _against_finer(case, scene, r):
     case.estimate_held = bool(case.error <= case.estimate)
 
 
-def run_grid(size: str = "small", seed: bool = False) -> list[Case]:
-    """Run :func:`grid_cases` (``size``), and :func:`seed_cases` (``size``) if ``seed``;
-    return the cases with their outcomes."""
+def run_grid(size: str = "small", seed: bool | None = None) -> list[Case]:
+    """Run :func:`grid_cases` (``size``), and :func:`seed_cases` (``size``) if ``seed``
+    (default: for the full grid only; the small seed cases alone take minutes); return the
+    cases with their outcomes."""
+    if seed is None:
+        seed = size == "full"
     return [run_case(c) for c in grid_cases(size) + (seed_cases(size) if seed else [])]
 
 

@@ -14,7 +14,7 @@ from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Grooved, Striped
 
 
-def _check(scene, **kw):
+def _check(scene, flag_ok=False, **kw):
     try:
         r = solve_mesh(scene, **kw)
     except ConvergenceError as e:          # allowed, but it must carry its state
@@ -32,7 +32,11 @@ def _check(scene, **kw):
     a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
     n = np.cross(b - a, c - a)
     assert (np.linalg.norm(n, axis=1) > 1e-12 * np.abs(X).max() ** 2).all()
-    assert r.converged
+    if flag_ok and not r.converged:
+        # an honest flag: the estimate says the result misses tol
+        assert r.error_estimate > kw["tol"]
+    else:
+        assert r.converged and r.error_estimate <= kw.get("tol", math.inf)
     return r
 
 
@@ -65,9 +69,15 @@ def test_stripe_contrasts(theta_s, period):
 def test_groove_depth_pitch_ratios(ratio):
     sc = Scene(volume=9e-9, surface_tension=0.072, contact_angle=75.0, density=997.0,
                substrate=Grooved(pitch=1.6e-6, depth=ratio * 1.6e-6))
-    r = _check(sc, tol=1e-3)
+    # the effective model (base radius ~1000 pitches): converged, or converged=False where
+    # the pinning edge is uncertain by whole grooves (each worth pitch / b ~ 1.6e-3 of the
+    # width across, above tol: measured so for all four ratios at tol 1e-3), or a
+    # ConvergenceError with its state
+    r = _check(sc, flag_ok=True, tol=1e-3)
     if r is not None:
         assert r.aspect_ratio >= 1.0 - 1e-3        # never shorter along the grooves
+        if not r.converged:
+            assert r.extra["band_edge"]["uncertain_edges"] >= 1
 
 
 def test_mesh_quality_detects_inversion():
