@@ -209,8 +209,11 @@ def seed_cases(size: str = "small") -> list[Case]:
            [(x, th) for x in (0.0, 0.5, 1.0) for th in (20.0, 45.0, 70.0, 90.0)])
     cases = []
     for x, th in pts:
-        sc = Scene.from_mixture("methanol-ethanol", x, 298.15, "grooved-polycarbonate",
-                                volume=9e-9).replace(contact_angle=th)
+        m = Scene.from_mixture("methanol-ethanol", x, 298.15, "grooved-polycarbonate",
+                               volume=9e-9)
+        # the angle is the grid's: a scene of its own (the mixture's may be a spreading one)
+        sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=th,
+                   density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
         cases.append(Case("mesh", th, float(sc.bond_number), 9e-9,
                           f"seed grooved(grooved-polycarbonate, x_methanol={x:g})", 1e-3,
                           _sub=sc.substrate, _scene=sc))
