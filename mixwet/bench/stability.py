@@ -261,6 +261,11 @@ def run_case(case: Case) -> Case:
         return case
     case.seconds = time.perf_counter() - t0
     case.iterations = int(r.iterations)
+    if getattr(r, "spreads", False):
+        # complete wetting (e.g. grooves that wick): infinite base by design, nothing to refine
+        case.outcome, case.estimate = ("converged" if r.converged else "flagged"), 0.0
+        case.message = r.reason
+        return case
     if not _finite(r):
         case.outcome = "NaN"
         bad = [k for k in _FIELDS if not math.isfinite(getattr(r, k))]
