@@ -198,8 +198,12 @@ def seed_cases(size: str = "small") -> list[Case]:
     298.15 K, methanol mole fraction ``x``); the Young angle is the grid's parameter
     (20 to 90 deg), replacing the property layer's estimate. ``"small"``: two cases
     (ethanol at 20 deg, where the grooves wick, and methanol at 70 deg: the effective
-    model, ~30 s and ~2 min for the finer solve); ``"full"``: x = 0, 0.5, 1 at 20, 45, 70,
-    90 deg. Cases run at the mesh tier's default tol 1e-3.
+    model; 46 s with the finer solve); ``"full"``: x = 0, 0.5, 1 at 20, 45, 70, 90 deg.
+    Cases run at the mesh tier's default tol 1e-3. Measured (full, 188 s): 20 deg wicks
+    (r cos theta_Y = 1.175); 45 deg converged, estimate 9.1e-5 against a change of 2.9e-5
+    to the finer solve; 70 and 90 deg converged=False, estimates 3.0e-2 and 2.0e-2 (the
+    pinning edge uncertain by whole grooves) against changes of 1.1-1.3e-2. The estimate
+    bounded the change in 9 of 9 cases.
     """
     from ..wetting.scene import Scene
 
