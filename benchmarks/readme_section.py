@@ -91,7 +91,10 @@ def render(h: dict) -> str:
                  f"volume and substrate): {s['failures']} failures (NaN or unexpected exception), "
                  f"{s['convergence_errors']} ConvergenceErrors (with state), {s['flagged']} results honestly "
                  f"flagged converged=False; converged but less accurate than asked: "
-                 + (", ".join(f"{k} {n}" for k, n in s.get("over_tol", {}).items()) or "none") + ".")
+                 + (", ".join(f"{k} {n}" for k, n in s.get("over_tol", {}).items()) or "none")
+                 + (f"; on striped and grooved scenes the error estimate held against a finer solve in "
+                    f"{s['estimate_held']} of {s['finer_checked']} checked cases" if s.get("finer_checked") else "")
+                 + ".")
     L.append(END)
     return "\n".join(L)
 

@@ -133,7 +133,11 @@ def _h_stability(res):
                           "convergence_errors": sum(r["ConvergenceError"] for r in s["summary"]),
                           "flagged": sum(r["flagged"] for r in s["summary"]),
                           "over_tol": {r["tier"]: r["over_tol"] for r in s["summary"] if r["over_tol"]},
-                          "rejected": sum(r["rejected"] for r in s["summary"])}}
+                          "rejected": sum(r["rejected"] for r in s["summary"]),
+                          # striped and grooved results checked against a finer solve (grids that have it)
+                          **({"finer_checked": sum(r["finer_checked"] for r in s["summary"]),
+                              "estimate_held": sum(r["estimate_held"] for r in s["summary"])}
+                             if all("finer_checked" in r for r in s["summary"]) else {})}}
 
 
 def _text(path: Path) -> str:

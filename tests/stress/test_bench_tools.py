@@ -148,3 +148,19 @@ def test_installed_bench_says_it_needs_a_checkout(tmp_path):
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("\n") == 1 and "needs a source checkout" in r.stderr, r.stderr
     assert not (tmp_path / "r").exists()
+
+
+def test_estimate_checks_reach_the_headline_and_the_readme(tmp_path):
+    # the stability grid's finer-solve checks (striped/grooved) are counted into headline.json
+    # and named in the README line; the counts here are placeholders of the right shape
+    res = _fake_results()
+    res["errors"] = {}
+    row = {"tier": "mesh (grooved)", "cases": 12, "ConvergenceError": 0, "flagged": 6, "over_tol": 0,
+           "rejected": 0, "finer_checked": 9, "estimate_held": 8}
+    res["stability"] = {"seconds": 1.0, "table": "| table |", "summary": [row], "failures": []}
+    write_report(tmp_path, res)
+    s = json.loads((tmp_path / "headline.json").read_text())["stability"]
+    assert (s["finer_checked"], s["estimate_held"]) == (9, 8)
+    h = json.loads((tmp_path / "headline.json").read_text())
+    line = next(ln for ln in _readme_section().render(h).splitlines() if "stability grid" in ln)
+    assert "held against a finer solve in 8 of 9 checked cases" in line
