@@ -238,7 +238,9 @@ def write_report(out, res: dict) -> Path:
     if s:
         L += [f"{h['stability']['cases']} cases over contact angle, Bond number, volume and substrate parameters "
               f"({s['seconds']:.1f} s; every case in `stability_grid.csv`). Errors are against the axisymmetric "
-              "reference at tol = 1e-10 (flat substrates) or the tier's own estimate (striped, grooved); the cap "
+              "reference at tol = 1e-10 (flat substrates) or, where the grid has it, the change to a finer solve "
+              "(striped, grooved; the 'error vs' column says which, and older grids used the tier's own "
+              "estimate); the cap "
               "error and iteration columns count converged cases only. 'flagged' is converged=False returned "
               "honestly (a requested cap neglecting gravity); NaN and other exceptions are failures.", "",
               s["table"], ""]

@@ -217,7 +217,7 @@ def _step_tiers(out: Path, quick: bool, res: dict):
     max relative error of base diameter and height. Time: best of the repeats, in process,
     after one warm-up solve of each tier.
     """
-    from mixwet.bench.stability import _scene
+    from mixwet.bench.stability import grid_scene as _scene
     from mixwet.wetting.axisym import solve_axisym
     from mixwet.wetting.cap import solve_cap
     from mixwet.wetting.solve import solve
