@@ -133,7 +133,11 @@ def _h_stability(res):
                           "convergence_errors": sum(r["ConvergenceError"] for r in s["summary"]),
                           "flagged": sum(r["flagged"] for r in s["summary"]),
                           "over_tol": {r["tier"]: r["over_tol"] for r in s["summary"] if r["over_tol"]},
-                          "rejected": sum(r["rejected"] for r in s["summary"])}}
+                          "rejected": sum(r["rejected"] for r in s["summary"]),
+                          # striped and grooved results checked against a finer solve (grids that have it)
+                          **({"finer_checked": sum(r["finer_checked"] for r in s["summary"]),
+                              "estimate_held": sum(r["estimate_held"] for r in s["summary"])}
+                             if all("finer_checked" in r for r in s["summary"]) else {})}}
 
 
 def _text(path: Path) -> str:
@@ -160,6 +164,8 @@ def write_report(out, res: dict) -> Path:
          f"took {res['total_seconds']:.0f} s.", "",
          f"Machine: {mc['cpu']}, {mc['cores']} logical cores, {_f(mc['ram_GiB'])} GiB RAM, {mc['os']}, "
          f"load average at start {mc['load_average']} (the machine is shared: read ratios, not absolute times).", "",
+         *([f"CPU extensions: {' '.join(mc['cpu_flags']) or 'unknown'}; BLAS: {'; '.join(mc['blas'])}.", ""]
+           if "blas" in mc else []),
          "Versions: " + ", ".join(f"{k} {val or 'not installed'}" for k, val in v.items()) + ".", ""]
     if res["errors"]:
         L += ["**Steps that failed in this run:**", ""] + [f"* {k}: {e}" for k, e in res["errors"].items()] + [""]
@@ -194,7 +200,9 @@ def write_report(out, res: dict) -> Path:
               "Cost growth with vertex count (slope of log time against log vertices, runs with >= 700 "
               "vertices, recomputed here from `mesh/mesh_runs.csv`):", ""]
         L += [f"* {k}: time ~ vertices^{p:.2f}" for k, p in m["exponents"].items()]
-        L += ["", "![mesh cost](mesh_cost.png) ![mesh time vs error](mesh/time_vs_error.png)", "",
+        L += ["", "![mesh cost](mesh_cost.png) ![mesh time vs error](mesh/time_vs_error.png)"
+              + (" ![striped time vs error](mesh/striped_time_vs_error.png)"
+                 if (out / "mesh" / "striped_time_vs_error.png").exists() else ""), "",
               _section(out, "mesh"), ""]
     L += ["## Every tier on the same scene", ""]
     if "tiers" in h:
@@ -230,7 +238,9 @@ def write_report(out, res: dict) -> Path:
     if s:
         L += [f"{h['stability']['cases']} cases over contact angle, Bond number, volume and substrate parameters "
               f"({s['seconds']:.1f} s; every case in `stability_grid.csv`). Errors are against the axisymmetric "
-              "reference at tol = 1e-10 (flat substrates) or the tier's own estimate (striped, grooved); the cap "
+              "reference at tol = 1e-10 (flat substrates) or, where the grid has it, the change to a finer solve "
+              "(striped, grooved; the 'error vs' column says which, and older grids used the tier's own "
+              "estimate); the cap "
               "error and iteration columns count converged cases only. 'flagged' is converged=False returned "
               "honestly (a requested cap neglecting gravity); NaN and other exceptions are failures.", "",
               s["table"], ""]
