@@ -8,6 +8,8 @@
   the line and the column.
 * :class:`ConvergenceError` (also a :class:`RuntimeError`): a solver did not reach its
   tolerance. It carries the state: iterations, residual and the point it stopped at.
+* :class:`ClusterError` (also a :class:`RuntimeError`): the scheduler or a worker running a
+  sweep was lost; what was solved before is in the run's checkpoint store.
 * :class:`MixwetWarning`: the class of every warning mixwet emits.
 
 Only the CLI turns these into exit codes and one-line messages.
@@ -23,6 +25,7 @@ __all__ = [
     "InputError",
     "DataError",
     "ConvergenceError",
+    "ClusterError",
     "MixwetWarning",
 ]
 
@@ -142,3 +145,9 @@ def _short(value: Any, n: int = 200) -> str:
     head = keep // 2
     tail = keep - head
     return s[:head] + "..." + s[len(s) - tail:]
+
+
+class ClusterError(MixwetError, RuntimeError):
+    """The machinery running a sweep failed: the Dask scheduler went away or could not be
+    reached, or a local worker process died. Points solved before it are in the checkpoint
+    store (when the run has one); rerunning resumes from there."""

@@ -12,16 +12,18 @@ import itertools
 import math
 import os
 import sys
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
 from .._validate import choice, finite_array, in_range
-from ..errors import ConvergenceError, InputError, MixwetError
+from ..errors import ClusterError, ConvergenceError, InputError, MixwetError
 
-__all__ = ["parallel_map", "sweep", "sweep_points"]
+__all__ = ["parallel_map", "iter_map", "sweep", "sweep_points", "sweep_store"]
 
 _LOCAL = ("local", "processes")
 _SERIAL = ("serial", "none")
+MAX_CHUNK = 32          # points per task at most: what a killed run can lose per worker
+DASK_RETRIES = 3        # resubmissions of a task whose workers kept dying
 
 
 def parallel_map(fn: Callable[[Any], Any], items: Sequence, *, scheduler: Any = "local",
@@ -42,7 +44,7 @@ def parallel_map(fn: Callable[[Any], Any], items: Sequence, *, scheduler: Any = 
     workers : int, optional
         Local workers, >= 1 (default: the number of CPUs, at most the number of chunks).
     chunksize : int, optional
-        Items per task, >= 1 (default: about four tasks per worker).
+        Items per task, >= 1 (default: about four tasks per worker, at most ``MAX_CHUNK``).
     progress : bool
         Show a tqdm progress bar on stderr.
     desc : str
@@ -59,39 +61,80 @@ def parallel_map(fn: Callable[[Any], Any], items: Sequence, *, scheduler: Any = 
     [1, 2, 3]
     """
     items = list(items)
+    out: list = [None] * len(items)
+    for i, r in iter_map(fn, enumerate(items), len(items), scheduler=scheduler, workers=workers,
+                         chunksize=chunksize, progress=progress, desc=desc):
+        out[i] = r
+    return out
+
+
+def iter_map(fn: Callable[[Any], Any], indexed: Iterable[tuple[int, Any]], n: int, *,
+             scheduler: Any = "local", workers: int | None = None, chunksize: int | None = None,
+             progress: bool = False, desc: str = "sweep", done: int = 0) -> Iterator[tuple[int, Any]]:
+    """Yield ``(i, fn(item))`` for the pairs ``(i, item)`` of ``indexed`` as each completes
+    (in any order), with at most a few tasks per worker in flight, so that neither the work
+    items nor the results pile up in memory.
+
+    Parameters
+    ----------
+    fn : callable
+        A picklable (module-level) function of one item.
+    indexed : iterable of (int, item)
+        The work, numbered; read lazily.
+    n : int
+        How many pairs ``indexed`` holds (sizes the chunks and the progress bar).
+    scheduler, workers, chunksize, progress, desc
+        As in :func:`parallel_map`.
+    done : int
+        Items finished before (a resumed run): where the progress bar starts.
+
+    Raises
+    ------
+    ClusterError
+        The Dask scheduler cannot be reached or went away, a task's workers kept dying
+        (more than ``DASK_RETRIES`` resubmissions), or a local worker process died.
+
+    Examples
+    --------
+    >>> sorted(iter_map(abs, enumerate([-1, 2, -3]), 3, scheduler="serial"))
+    [(0, 1), (1, 2), (2, 3)]
+    """
     if workers is not None and (int(workers) != workers or workers < 1):
         raise InputError("workers", workers, "an integer >= 1")
     if chunksize is not None and (int(chunksize) != chunksize or chunksize < 1):
         raise InputError("chunksize", chunksize, "an integer >= 1")
-    n = len(items)
-    if n == 0:
-        return []
     kind = _kind(scheduler)
+    return _iter_map(fn, indexed, int(n), kind, scheduler, workers, chunksize, progress, desc, done)
+
+
+def _iter_map(fn, indexed, n, kind, scheduler, workers, chunksize, progress, desc, done):
+    if n <= 0:
+        return
     nw = int(workers or os.cpu_count() or 1)
-    cs = int(chunksize or max(1, math.ceil(n / (4 * nw))))
-    chunks = [items[i:i + cs] for i in range(0, n, cs)]
-    bar = _bar(n, progress, desc)
-    out: list = [None] * len(chunks)
+    cs = int(chunksize or max(1, min(MAX_CHUNK, math.ceil(n / (4 * nw)))))
+    chunks = _chunks(indexed, 1 if kind == "serial" else cs)
+    bar = _bar(n + done, progress, desc, done)
     try:
         if kind == "serial":
-            for j, c in enumerate(chunks):
-                out[j] = _run_chunk(fn, c)
-                bar.update(len(c))
+            for c in chunks:
+                for i, item in c:
+                    yield i, fn(item)
+                    bar.update(1)
         elif kind in ("local", "threads"):
-            from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
-
-            pool_cls = ProcessPoolExecutor if kind == "local" else ThreadPoolExecutor
-            with pool_cls(max_workers=min(nw, len(chunks))) as pool:
-                futs = {pool.submit(_run_chunk, fn, c): j for j, c in enumerate(chunks)}
-                for f in as_completed(futs):
-                    j = futs[f]
-                    out[j] = f.result()
-                    bar.update(len(chunks[j]))
+            yield from _pool_map(fn, chunks, kind, min(nw, math.ceil(n / cs)), bar)
         else:
-            out = _dask_map(fn, chunks, scheduler, bar)
+            yield from _dask_map(fn, chunks, scheduler, bar)
     finally:
         bar.close()
-    return [r for chunk in out for r in chunk]
+
+
+def _chunks(indexed, cs):
+    it = iter(indexed)
+    while True:
+        c = list(itertools.islice(it, cs))
+        if not c:
+            return
+        yield c
 
 
 def _kind(scheduler) -> str:
@@ -115,30 +158,147 @@ def _kind(scheduler) -> str:
                      "address or a dask.distributed.Client")
 
 
-def _dask_map(fn, chunks, scheduler, bar) -> list:
+def _pool_map(fn, chunks, kind, nw, bar):
+    """Process (or thread) pool, at most two chunks per worker in flight. On the way out (an
+    error, Ctrl-C, SIGTERM turned into KeyboardInterrupt, or the consumer stopping) the queued
+    chunks are cancelled and the worker processes ended at once, not waited for."""
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    if kind == "local":
+        pool = ProcessPoolExecutor(max_workers=nw, initializer=_worker_init, initargs=(os.getpid(),))
+    else:
+        pool = ThreadPoolExecutor(max_workers=nw)
+    pending: dict = {}
+    finished = False
+    try:
+        for c in itertools.islice(chunks, 2 * nw):
+            pending[pool.submit(_run_chunk, fn, c)] = len(c)
+        while pending:
+            ready, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for f in ready:
+                size = pending.pop(f)
+                try:
+                    res = f.result()
+                except BrokenProcessPool:
+                    raise ClusterError("a local worker process died (killed, or out of memory); "
+                                       "rerun to resume from the checkpoint") from None
+                for c in itertools.islice(chunks, 1):
+                    pending[pool.submit(_run_chunk, fn, c)] = len(c)
+                yield from res
+                bar.update(size)
+        finished = True
+    finally:
+        if finished:
+            pool.shutdown(wait=True)
+        else:
+            pool.shutdown(wait=False, cancel_futures=True)
+            for p in list((getattr(pool, "_processes", None) or {}).values()):
+                p.terminate()
+
+
+def _worker_init(parent: int) -> None:
+    """In a local worker process: leave Ctrl-C to the parent (which ends the pool), and exit
+    when the parent is gone (killed with SIGKILL), instead of lingering as an orphan."""
+    import signal
+    import threading
+    import time
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def _dask_map(fn, chunks, scheduler, bar):
+    """Dask: chunks as tasks, a few per worker thread in flight. A task whose worker died is
+    rescheduled by Dask; one that exhausts Dask's own retries (KilledWorker) is resubmitted up
+    to ``DASK_RETRIES`` times. A scheduler that cannot be reached or goes away raises
+    ClusterError."""
     try:
         from dask.distributed import Client, as_completed
+        from distributed.scheduler import KilledWorker
     except ImportError:  # pragma: no cover - dask is in the parallel extra
         raise InputError("scheduler", scheduler, "a Dask address needs dask[distributed] "
                          "installed (pip install 'mixwet[parallel]')") from None
     own = isinstance(scheduler, str)
-    client = Client(scheduler, timeout="10s") if own else scheduler
+    if own:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as e:
+            raise ClusterError(f"cannot reach the Dask scheduler at {scheduler} ({_why(e)})") from None
+    else:
+        client = scheduler
+    address = getattr(client.scheduler, "address", scheduler)
     try:
-        futs = client.map(_run_chunk, [fn] * len(chunks), chunks, pure=False)
-        index = {f.key: j for j, f in enumerate(futs)}
-        out: list = [None] * len(chunks)
-        for f in as_completed(futs):
-            j = index[f.key]
-            out[j] = f.result()
-            bar.update(len(chunks[j]))
-        return out
+        try:
+            window = max(4, 2 * sum(client.nthreads().values()))
+        except (OSError, TimeoutError) as e:
+            raise ClusterError(f"lost the Dask scheduler at {address} ({_why(e)})") from None
+        ac = as_completed()
+        work: dict = {}
+
+        def submit(c, tries=0):
+            f = client.submit(_run_chunk, fn, c, pure=False)
+            work[f.key] = (c, tries)
+            ac.add(f)
+
+        for c in itertools.islice(chunks, window):
+            submit(c)
+        for f in ac:
+            c, tries = work.pop(f.key)
+            try:
+                res = f.result()
+            except KilledWorker:
+                if tries >= DASK_RETRIES:
+                    raise ClusterError(f"the Dask workers running a task kept dying ({tries + 1} "
+                                       "attempts); rerun to resume from the checkpoint") from None
+                f.release()
+                submit(c, tries + 1)
+                continue
+            except MixwetError:
+                raise
+            except Exception as e:
+                if _scheduler_lost(client, e):
+                    raise ClusterError(f"lost the Dask scheduler at {address} ({_why(e)}); points "
+                                       "solved before are in the checkpoint") from None
+                raise
+            f.release()
+            for nxt in itertools.islice(chunks, 1):
+                submit(nxt)
+            yield from res
+            bar.update(len(c))
     finally:
         if own:
-            client.close()
+            try:
+                client.close(timeout=2)
+            except Exception:  # closing a client whose scheduler is gone may itself fail
+                pass
+
+
+def _scheduler_lost(client, e) -> bool:
+    """Is the error ``e`` of a task due to the scheduler connection (not to the task itself)?"""
+    name = type(e).__name__
+    if name in ("CancelledError", "FutureCancelledError", "CommClosedError", "StreamClosedError"):
+        return True
+    if isinstance(e, (OSError, TimeoutError)):
+        return True
+    return getattr(client, "status", "running") not in ("running", "connecting")
+
+
+def _why(e) -> str:
+    s = str(e).splitlines()[0] if str(e) else ""
+    if "connection-lost" in s or type(e).__name__ in ("CancelledError", "FutureCancelledError"):
+        return "connection lost"
+    return f"{type(e).__name__}: {s}" if s else type(e).__name__
 
 
 def _run_chunk(fn, chunk):
-    return [fn(item) for item in chunk]
+    return [(i, fn(item)) for i, item in chunk]
 
 
 class _NoBar:
@@ -149,12 +309,12 @@ class _NoBar:
         pass
 
 
-def _bar(total, progress, desc):
+def _bar(total, progress, desc, initial=0):
     if not progress:
         return _NoBar()
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, unit="pt", file=sys.stderr, leave=False)
+    return tqdm(total=total, initial=initial, desc=desc, unit="pt", file=sys.stderr, leave=False)
 
 
 # --- the drop sweep ------------------------------------------------------------------------
@@ -181,6 +341,10 @@ def sweep_points(system: str, x, T, volume=9e-9, substrate="polycarbonate") -> l
     list of dict
         One dict per point: ``system, substrate, volume, T, x``.
     """
+    return list(_grid(*_axes(x, T, volume, substrate), system))
+
+
+def _axes(x, T, volume, substrate):
     xs = finite_array("x", x).ravel()
     Ts = finite_array("T", T).ravel()
     Vs = finite_array("volume", volume).ravel()
@@ -188,13 +352,19 @@ def sweep_points(system: str, x, T, volume=9e-9, substrate="polycarbonate") -> l
         else list(substrate)
     if not subs:
         raise InputError("substrate", substrate, "a substrate name or a non-empty list of them")
-    return [dict(system=system, substrate=s, volume=float(v), T=float(t), x=float(xi))
-            for s, v, t, xi in itertools.product(subs, Vs, Ts, xs)]
+    return xs, Ts, Vs, subs
+
+
+def _grid(xs, Ts, Vs, subs, system) -> Iterator[dict]:
+    """The points, lazily, in grid order."""
+    for s, v, t, xi in itertools.product(subs, Vs, Ts, xs):
+        yield dict(system=system, substrate=s, volume=float(v), T=float(t), x=float(xi))
 
 
 def sweep(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, basis: str = "mole",
           model: str = "ideal", eos: str = "neumann", method: str = "auto", tol: float = 1e-6,
-          scheduler: Any = "local", workers: int | None = None, progress: bool = False):
+          scheduler: Any = "local", workers: int | None = None, progress: bool = False,
+          checkpoint=None, fresh: bool = False):
     """Solve equilibrium drops over compositions x temperatures x volumes x substrates.
 
     Parameters
@@ -218,6 +388,15 @@ def sweep(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, basis: s
     scheduler, workers, progress
         See :func:`parallel_map`; ``"local"`` (default) runs in parallel on this machine, a
         Dask address or Client on that cluster.
+    checkpoint : str or path, optional
+        A checkpoint store (SQLite file, see :mod:`mixwet.analysis.checkpoint`): every
+        solved point is stored as it completes; a rerun with the same arguments solves only
+        the points missing and returns the same table as an uninterrupted run (bit for bit;
+        ``solve_seconds`` is the time of the run that solved the point). A store of a run
+        with other arguments is replaced, with a :class:`~mixwet.errors.MixwetWarning`.
+        Default: a temporary store, removed at the end.
+    fresh : bool
+        Ignore the points in ``checkpoint`` and solve everything again.
 
     Returns
     -------
@@ -227,21 +406,71 @@ def sweep(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, basis: s
         its computed volume as ``solution_volume_m3``)
         and ``failure`` (empty, or why the point did not converge). An unconverged point is
         a row with ``converged=False`` and its reason, never a silent number.
-    """
-    import pandas as pd
+        ``attrs["checkpoint"]`` says what was found in the store.
 
+    Raises
+    ------
+    ClusterError
+        The Dask scheduler went away (what was solved is kept in ``checkpoint``).
+    """
+    with sweep_store(system, x, T, volume, substrate, basis=basis, model=model, eos=eos,
+                     method=method, tol=tol, scheduler=scheduler, workers=workers,
+                     progress=progress, checkpoint=checkpoint, fresh=fresh) as ck:
+        df = ck.table()
+        df.attrs["unconverged"] = ck.count(ok=False)
+        df.attrs["checkpoint"] = ck.message
+        df.attrs["resumed_points"] = ck.resumed
+    return df
+
+
+def sweep_store(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, basis: str = "mole",
+                model: str = "ideal", eos: str = "neumann", method: str = "auto", tol: float = 1e-6,
+                scheduler: Any = "local", workers: int | None = None, progress: bool = False,
+                checkpoint=None, fresh: bool = False):
+    """Solve a sweep into its checkpoint store and return the store, open (a
+    :class:`~mixwet.analysis.checkpoint.Checkpoint`, a context manager), for reading the
+    table in pieces (``frames()``) without holding it whole. Arguments as in :func:`sweep`.
+    ``store.resumed`` is the number of points found already solved."""
     from ..wetting.solve import METHODS
+    from .checkpoint import Checkpoint
 
     method = choice("method", method, METHODS)
     tol = float(in_range("tol", tol, 0, 1, lo_open=True, hi_open=True))
-    pts = sweep_points(system, x, T, volume, substrate)
+    xs, Ts, Vs, subs = _axes(x, T, volume, substrate)
+    _kind(scheduler)  # a bad scheduler is an input error before the store is touched
     opts = dict(basis=basis, model=model, eos=eos, method=method, tol=tol)
-    tasks = [(p, opts) for p in pts]
-    rows = parallel_map(_solve_point, tasks, scheduler=scheduler, workers=workers,
-                        progress=progress, desc=f"{system} sweep")
-    df = pd.DataFrame(rows)
-    df.attrs["unconverged"] = int((~df["converged"].astype(bool)).sum())
-    return df
+    spec = dict(system=system, x=xs, T=Ts, volume=Vs, substrate=subs, **opts)
+    n = len(xs) * len(Ts) * len(Vs) * len(subs)
+    ck = Checkpoint.open(checkpoint, "sweep", spec, fresh=fresh)
+    try:
+        done = ck.done() if ck.status == "resumed" else set()
+        ck.resumed = len(done)
+        keyed = ((i, p, _point_key(p, opts)) for i, p in enumerate(_grid(xs, Ts, Vs, subs, system)))
+        todo = ((i, (p, opts, k)) for i, p, k in keyed if k not in done)
+        for i, (key, row) in iter_map(_solve_keyed, todo, n - len(done), scheduler=scheduler,
+                                      workers=workers, progress=progress,
+                                      desc=f"{system} sweep", done=len(done)):
+            ck.put(i, key, row, ok=bool(row["converged"]))
+        del done
+        if ck.count() != n:  # the store holds exactly this run's points, or it is not used
+            raise MixwetError(f"checkpoint {ck.path}: {ck.count()} points stored for a grid of {n}; "
+                              "rerun with fresh=True (--fresh)")
+    except BaseException:
+        ck.close()
+        raise
+    return ck
+
+
+def _point_key(p: dict, opts: dict) -> str:
+    from .. import __version__
+    from .checkpoint import digest
+
+    return digest({"mixwet": __version__, "point": p, "opts": opts})
+
+
+def _solve_keyed(task):
+    p, o, key = task
+    return key, _solve_point((p, o))
 
 
 def _solve_point(task) -> dict:
