@@ -109,6 +109,11 @@ def run(args) -> int:
     def terminate(signum, frame):
         raise KeyboardInterrupt
 
+    if "://" in str(args.scheduler):
+        import logging
+
+        # the client's own logging of a lost connection would add tracebacks to the one line
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
     old_term = signal.signal(signal.SIGTERM, terminate)
     try:
         with warnings.catch_warnings():

@@ -1,6 +1,9 @@
 """Load measured data (bundled sets or your own CSV) into a pandas DataFrame with SI columns.
 
-CSV schema (header names are case-sensitive as written; one header line, comma separated):
+CSV schema (header names are case-sensitive as written; one header line). Columns are
+separated by commas, or by semicolons or tabs (found from the header line); in a semicolon- or
+tab-separated file numbers may have a decimal comma (``0,0728``), as European lab software
+writes them. Text is UTF-8 (with or without BOM) or UTF-16 with BOM.
 
 Composition (at least one; the basis is always explicit)
     ``x1`` with a ``basis`` column (``mole``, ``mass``, ``volume``, or ``mole%`` ...), or
@@ -34,6 +37,7 @@ Bundled sets (``data/measured/<name>.csv``): see :func:`bundled_names`.
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import re
 from pathlib import Path
@@ -101,26 +105,80 @@ def _basis_word(path, line, col, s) -> tuple[str, float]:
     raise DataError(path, line, col, s, "a basis: mole, mass, volume (or mole%, mass%, volume%)")
 
 
-def _read_rows(path: Path) -> list[list[str]]:
-    """The CSV rows of ``path``; an unreadable file, one that is not UTF-8 text, or one the
-    csv module cannot split raises DataError naming the file (and the line where known)."""
+_SEPS = (",", ";", "\t")
+_DECIMAL_COMMA = re.compile(r"^\s*[+-]?(\d+,\d*|,\d+)([eE][+-]?\d+)?\s*$")
+_THOUSANDS = re.compile(r"^\s*[+-]?\d{1,3}([.'\s]\d{3})+(,\d*)?\s*$")
+
+
+def _decode(path: Path, raw: bytes) -> str:
+    """The text of a CSV file: UTF-8 (with or without BOM), or UTF-16 with its BOM (Excel's
+    "Unicode text"); anything else raises DataError naming the line of the first bad byte."""
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        try:
+            return raw.decode("utf-16")
+        except UnicodeDecodeError as e:
+            raise DataError(path, None, None, f"bytes at offset {e.start}",
+                            "UTF-16 or UTF-8 text (save the file as CSV UTF-8)") from None
     try:
-        raw = path.read_bytes()
-    except OSError as e:
-        raise DataError(path, None, None, str(e.strerror or e), "a readable CSV file") from None
-    try:
-        text = raw.decode("utf-8-sig")
+        return raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         # e.start counts bytes of the undecoded data (the BOM, if any, included): line 1-based
         line = raw[: e.start].count(b"\n") + 1
         bad = raw[e.start: e.start + 1].hex()
         raise DataError(path, line, None, f"byte 0x{bad} at offset {e.start}",
                         "UTF-8 text (save the file as CSV UTF-8)") from None
-    reader = csv.reader(io.StringIO(text, newline=""))
+
+
+def _separator(text: str) -> str:
+    """The column separator: the one of ``,`` ``;`` tab found most often in the header line
+    (outside quotes), comma on a tie. European lab software writes ``;`` with decimal commas."""
+    header = ""
+    for line in text.splitlines():
+        if line.strip():
+            header = line
+            break
+    counts = dict.fromkeys(_SEPS, 0)
+    quoted = False
+    for ch in header:
+        if ch == '"':
+            quoted = not quoted
+        elif not quoted and ch in counts:
+            counts[ch] += 1
+    best = max(_SEPS, key=lambda c: (counts[c], c == ","))
+    return best if counts[best] else ","
+
+
+def _read_rows(path: Path) -> tuple[list[list[str]], str]:
+    """The CSV rows of ``path`` and the column separator; an unreadable file, one that is not
+    UTF-8 (or UTF-16 with BOM) text, or one the csv module cannot split raises DataError naming
+    the file (and the line where known)."""
     try:
-        return list(reader)
+        raw = path.read_bytes()
+    except OSError as e:
+        raise DataError(path, None, None, str(e.strerror or e), "a readable CSV file") from None
+    text = _decode(path, raw)
+    if "\x00" in text:
+        line = text[: text.index("\x00")].count("\n") + 1
+        raise DataError(path, line, None, "a NUL character", "text (this looks like a binary file)")
+    sep = _separator(text)
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=sep)
+    try:
+        return list(reader), sep
     except csv.Error as e:
         raise DataError(path, reader.line_num or None, None, str(e), "a well-formed CSV file") from None
+
+
+def _number(path, line, col, s: str, lo=None, hi=None, lo_open: bool = False, *, allow_empty: bool,
+            decimal_comma: bool) -> float:
+    """A number cell; with ``decimal_comma`` (a ``;``- or tab-separated file) ``0,5`` reads as 0.5,
+    and a thousands separator (``1.234,5``) is refused with a hint."""
+    if decimal_comma:
+        if _DECIMAL_COMMA.match(s):
+            s = s.replace(",", ".")
+        elif _THOUSANDS.match(s) and "," in s:
+            raise DataError(path, line, col, s, "a number without a thousands separator (this "
+                            "file's decimal commas are read: write 1234,5)")
+    return data_number(path, line, col, s, lo, hi, lo_open, allow_empty=allow_empty)
 
 
 def load_measured(path_or_name, *, basis=None):
@@ -159,7 +217,8 @@ def load_measured(path_or_name, *, basis=None):
         want, _ = _basis_word("basis", None, None, str(basis)) if isinstance(basis, str) else (None, 1)
         if want is None:
             raise InputError("basis", basis, "mole, mass or volume")
-    rows = _read_rows(path)
+    rows, sep = _read_rows(path)
+    num = functools.partial(_number, decimal_comma=sep != ",")
     rows = [r for r in rows if any(c.strip() for c in r)] if rows else rows
     if not rows:
         raise DataError(path, 1, None, "", "a header line")
@@ -227,26 +286,29 @@ def load_measured(path_or_name, *, basis=None):
     idx = {h: i for i, h in enumerate(header)}
     for line, row in enumerate(rows[1:], start=2):
         if len(row) != len(header):
-            raise DataError(path, line, None, f"{len(row)} fields", f"{len(header)} fields as in the header")
+            hint = (" (decimal commas? separate the columns with ';' to use them)"
+                    if sep == "," and len(row) > len(header) else "")
+            raise DataError(path, line, None, f"{len(row)} fields",
+                            f"{len(header)} fields as in the header{hint}")
         for c, (b, scale, _) in comp_cols.items():
-            out[f"x1_{b}"].append(data_number(path, line, c, row[idx[c]], 0.0, scale, allow_empty=False) / scale)
+            out[f"x1_{b}"].append(num(path, line, c, row[idx[c]], 0.0, scale, allow_empty=False) / scale)
         if bare_x1:
             if "basis" in idx:
                 b, scale = _basis_word(path, line, "basis", row[idx["basis"]])
             else:
                 b, scale = want, 1.0
-            out["x1_bare"].append(data_number(path, line, "x1", row[idx["x1"]], 0.0, scale, allow_empty=False) / scale)
+            out["x1_bare"].append(num(path, line, "x1", row[idx["x1"]], 0.0, scale, allow_empty=False) / scale)
             out["basis_bare"].append(b)
-        T = data_number(path, line, tcol, row[idx[tcol]], allow_empty=False) + toff
+        T = num(path, line, tcol, row[idx[tcol]], allow_empty=False) + toff
         if T <= 0:
             raise DataError(path, line, tcol, row[idx[tcol]], "a temperature above 0 K")
         out["T_K"].append(T)
         for q in quant:
             name, fac, (lo, hi, lo_open) = _QUANT[q]
-            out[name].append(data_number(path, line, q, row[idx[q]], lo, hi, lo_open, allow_empty=True) * fac)
+            out[name].append(num(path, line, q, row[idx[q]], lo, hi, lo_open, allow_empty=True) * fac)
         for u, b in unc.items():
             name, fac, _ = _QUANT[b]
-            out[name + "_uncertainty"].append(data_number(path, line, u, row[idx[u]], 0.0, None,
+            out[name + "_uncertainty"].append(num(path, line, u, row[idx[u]], 0.0, None,
                                                       allow_empty=True) * fac)
         for t in text_cols:
             out[t].append(row[idx[t]].strip())
