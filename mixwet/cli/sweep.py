@@ -112,8 +112,15 @@ def run(args) -> int:
     if "://" in str(args.scheduler):
         import logging
 
-        # the client's own logging of a lost connection would add tracebacks to the one line
-        logging.getLogger("distributed").setLevel(logging.CRITICAL)
+        # the client's own logging of a lost connection would add tracebacks to the one line;
+        # distributed sets its loggers' levels when imported, so import it first
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            pass
+        for name in list(logging.root.manager.loggerDict):
+            if name == "distributed" or name.startswith("distributed."):
+                logging.getLogger(name).setLevel(logging.CRITICAL + 1)
     old_term = signal.signal(signal.SIGTERM, terminate)
     try:
         with warnings.catch_warnings():
