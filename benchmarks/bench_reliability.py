@@ -340,9 +340,13 @@ def run(out: Path, quick: bool, seed: int) -> dict:
     per = 2 if quick else 8
     for scheduler in ("serial", "local"):
         for signame in SIGNALS:
-            for _ in range(per if scheduler == "serial" else max(1, per // 2)):
-                at = rng.uniform(0.2, t_ref * (1.3 if scheduler == "local" else 1.0))
-                trials.append(kill_resume_trial(signame, at, work, ref_text, scheduler=scheduler))
+            for j in range(per if scheduler == "serial" else max(2, per // 2)):
+                if j % 2 == 0:  # any moment of the run: start-up, solve or writing
+                    at, k = rng.uniform(0.2, t_ref * (1.3 if scheduler == "local" else 1.0)), None
+                else:  # a moment inside the solve: once k points are stored
+                    at, k = rng.uniform(0.0, 0.1), rng.randint(1, 180)
+                trials.append(kill_resume_trial(signame, at, work, ref_text, scheduler=scheduler,
+                                                after_points=k))
                 print(json.dumps(trials[-1]), flush=True)
     res["kill_resume"] = trials
     import numpy as np
@@ -379,16 +383,19 @@ def render(res: dict) -> str:
          "check, the output is absent or complete (never partial), no worker process outlives its "
          "run, and the resumed table equals the uninterrupted one character for character (the "
          "`solve_seconds` timing column aside).", "",
-         "| signal | scheduler | trials | identical | killed before the end | points resumed (median) |",
-         "|---|---|---|---|---|---|"]
+         "| signal | scheduler | trials | passed | killed before the end | inside the solve | points resumed (median) |",
+         "|---|---|---|---|---|---|---|"]
     for sched in ("serial", "local"):
         for sig in SIGNALS:
             t = [x for x in kr if x["signal"] == sig and x["scheduler"] == sched]
             if not t:
                 continue
             early = [x for x in t if not x["finished_before_signal"]]
+            inside = [x for x in early if 0 < x["points_stored"] < 202]
             med = sorted(x["points_resumed"] for x in t)[len(t) // 2]
-            L.append(f"| {sig} | {sched} | {len(t)} | {sum(x['ok'] for x in t)} | {len(early)} | {med} |")
+            L.append(f"| {sig} | {sched} | {len(t)} | {sum(x['ok'] for x in t)} | {len(early)} | "
+                     f"{len(inside)} | {med} |")
+    L += ["", f"All {len(kr)} trials: {sum(x['ok'] for x in kr)} passed."]
     wl = res["worker_loss"]
     sl = res["scheduler_loss"]
     L += ["", f"**Dask worker loss.** {len(wl)} sweeps of {wl[0]['points']} points on a LocalCluster "

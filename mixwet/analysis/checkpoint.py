@@ -321,7 +321,7 @@ class Checkpoint:
             for (text,) in got:
                 yield json.loads(text)
 
-    def frames(self, chunk: int = 2000):
+    def frames(self, chunk: int = 500):
         """The table in pieces of ``chunk`` rows (pandas DataFrames, grid order).
 
         Every piece has the column order and dtypes that ``pandas.DataFrame(all_rows)`` would
@@ -340,7 +340,7 @@ class Checkpoint:
         if buf or not cols:
             yield pd.DataFrame(buf, columns=cols).astype(dtypes)
 
-    def table(self, chunk: int = 2000):
+    def table(self, chunk: int = 500):
         """The whole table: the :meth:`frames` concatenated."""
         import pandas as pd
 
