@@ -427,10 +427,27 @@ def sweep_store(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, ba
                 model: str = "ideal", eos: str = "neumann", method: str = "auto", tol: float = 1e-6,
                 scheduler: Any = "local", workers: int | None = None, progress: bool = False,
                 checkpoint=None, fresh: bool = False):
-    """Solve a sweep into its checkpoint store and return the store, open (a
-    :class:`~mixwet.analysis.checkpoint.Checkpoint`, a context manager), for reading the
-    table in pieces (``frames()``) without holding it whole. Arguments as in :func:`sweep`.
-    ``store.resumed`` is the number of points found already solved."""
+    """Solve a sweep into its checkpoint store and return the store, open, for reading the
+    table in pieces (``frames()``) without holding it whole.
+
+    Parameters
+    ----------
+    system, x, T, volume, substrate
+        The grid, as in :func:`sweep`.
+    basis, model, eos, method, tol
+        The property models and solver options, as in :func:`sweep`.
+    scheduler, workers, progress
+        Where and how the points are solved, as in :func:`parallel_map`.
+    checkpoint, fresh
+        The store and whether to ignore its points, as in :func:`sweep`.
+
+    Returns
+    -------
+    Checkpoint
+        The store (:class:`~mixwet.analysis.checkpoint.Checkpoint`, a context manager that
+        closes it) holding every point; ``store.resumed`` is the number of points found
+        already solved.
+    """
     from ..wetting.solve import METHODS
     from .checkpoint import Checkpoint
 
