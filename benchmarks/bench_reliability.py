@@ -197,16 +197,20 @@ def same_table(a, b) -> bool:
         return False
 
 
-def worker_loss_trial(workdir, serial_table, *, kill_after: int = 10, args=DASK_ARGS) -> dict:
+def worker_loss_trial(workdir, serial_table, *, kill_after: int = 10, args=DASK_ARGS,
+                      allowed_failures: int | None = None) -> dict:
     """A sweep on a LocalCluster (2 worker processes, 1 thread each) during which one worker is
     killed (SIGKILL) once ``kill_after`` points are stored; the sweep must complete with the
-    serial run's table."""
+    serial run's table. ``allowed_failures=0`` makes Dask give up on the killed worker's tasks
+    at once (KilledWorker), so that mixwet's own resubmission is what completes the sweep."""
+    import dask
     from distributed import Client, LocalCluster
 
     from mixwet.analysis.sweep import sweep
 
     store = Path(tempfile.mkdtemp(dir=workdir)) / "dask.sqlite"
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    cfg = {} if allowed_failures is None else {"distributed.scheduler.allowed-failures": allowed_failures}
+    with dask.config.set(cfg), LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         pid = next(iter(client.run(os.getpid).values()))
         t = _kill_when_stored(store, kill_after, lambda: os.kill(pid, signal.SIGKILL))

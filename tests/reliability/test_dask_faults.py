@@ -31,6 +31,13 @@ def test_worker_killed_mid_sweep_completes_identical(tmp_path, serial):
     assert r["identical"], r
 
 
+def test_killed_worker_given_up_by_dask_is_resubmitted(tmp_path, serial):
+    # Dask allowed no failure: the killed worker's tasks come back as KilledWorker, and the
+    # sweep resubmits them itself
+    r = B.worker_loss_trial(tmp_path, serial, kill_after=10, allowed_failures=0)
+    assert r["worker_killed"] and r["identical"], r
+
+
 def test_scheduler_lost_is_one_line_and_keeps_the_points(tmp_path):
     ref, _ = B.reference(tmp_path)
     r = B.scheduler_loss_trial(tmp_path, ref, kill_after=5)
