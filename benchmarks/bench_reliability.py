@@ -332,6 +332,31 @@ def memory(case: str, traced: bool) -> dict:
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
+def overhead(n: int = 2000) -> dict:
+    """Cost of the checkpoint per point: point key + one committed transaction, and reading the
+    table back (both per point, [ms]), next to the solve of one cap sweep point."""
+    from mixwet.analysis.checkpoint import Checkpoint
+    from mixwet.analysis.sweep import _point_key, _solve_point, sweep_points
+
+    opts = dict(basis="mole", model="ideal", eos="neumann", method="cap", tol=0.05)
+    p = sweep_points("methanol-water", [0.3], 298.15, 1e-9)[0]
+    row = _solve_point((p, opts))
+    t0 = time.perf_counter()
+    for _ in range(50):
+        _solve_point((p, opts))
+    solve = (time.perf_counter() - t0) / 50
+    with Checkpoint.open(Path(tempfile.mkdtemp()) / "o.sqlite", "overhead", {}) as ck:
+        t0 = time.perf_counter()
+        for i in range(n):
+            ck.put(i, _point_key(dict(p, x=i / n), opts), row)
+        put = (time.perf_counter() - t0) / n
+        t0 = time.perf_counter()
+        ck.table()
+        read = (time.perf_counter() - t0) / n
+    return dict(points=n, solve_cap_point_ms=round(solve * 1e3, 2), store_point_ms=round(put * 1e3, 3),
+                read_back_point_ms=round(read * 1e3, 3))
+
+
 # --- the report ---------------------------------------------------------------------------------
 
 def run(out: Path, quick: bool, seed: int) -> dict:
@@ -360,11 +385,14 @@ def run(out: Path, quick: bool, seed: int) -> dict:
     a = dict(DASK_ARGS)
     serial = sweep(a.pop("system"), np.array(a.pop("x")), a.pop("T"), a.pop("volume"),
                    a.pop("substrate"), scheduler="serial", **a)
-    res["worker_loss"] = [worker_loss_trial(work, serial, kill_after=k)
-                          for k in ((10,) if quick else (5, 30, 60))]
+    plan = [(10, None), (10, 0)] if quick else [(5, None), (30, None), (60, None), (10, 0), (40, 0)]
+    res["worker_loss"] = [dict(worker_loss_trial(work, serial, kill_after=k, allowed_failures=af),
+                               allowed_failures=af) for k, af in plan]
     print(json.dumps(res["worker_loss"]), flush=True)
     res["scheduler_loss"] = [scheduler_loss_trial(work, ref_text)]
     print(json.dumps(res["scheduler_loss"]), flush=True)
+    res["overhead"] = overhead()
+    print(json.dumps(res["overhead"]), flush=True)
     res["fuzz"] = fuzz_loader(300 if quick else 3000)
     print(json.dumps(res["fuzz"]), flush=True)
     cases = ["cap_1e3", "axisym_1e3"] if quick else ["cap_1e3", "cap_1e4", "axisym_1e3"]
@@ -402,11 +430,13 @@ def render(res: dict) -> str:
     L += ["", f"All {len(kr)} trials: {sum(x['ok'] for x in kr)} passed."]
     wl = res["worker_loss"]
     sl = res["scheduler_loss"]
+    given_up = [w for w in wl if w.get("allowed_failures") == 0]
     L += ["", f"**Dask worker loss.** {len(wl)} sweeps of {wl[0]['points']} points on a LocalCluster "
           "(2 worker processes, 1 thread each), one worker killed with SIGKILL after "
           + ", ".join(str(w["killed_after_points"]) for w in wl)
-          + f" stored points: {sum(w['ok'] for w in wl)} of {len(wl)} completed with the serial "
-          "run's table (bit for bit).", "",
+          + f" stored points ({len(given_up)} of them with Dask allowed no task failure, so that its "
+          "KilledWorker tasks are resubmitted by mixwet): "
+          f"{sum(w['ok'] for w in wl)} of {len(wl)} completed with the serial run's table (bit for bit).", "",
           f"**Dask scheduler loss.** {len(sl)} run(s) whose scheduler process was killed: exit code "
           + ", ".join(str(s["rc"]) for s in sl) + ", stderr `" + (sl[0]["stderr"][0] if sl[0]["stderr"] else "")
           + f"`; points kept in the store: {', '.join(str(s['points_kept']) for s in sl)}; "
@@ -415,6 +445,11 @@ def render(res: dict) -> str:
     L += [f"**Loader fuzzing.** {fz['cases']} random CSV files (random headers, cells, delimiters, "
           "decimal commas, quotes and encodings) given to `load_measured`: "
           f"{fz['tables']} tables, {fz['data_errors']} DataErrors, {fz['other']} other exceptions.", ""]
+    if "overhead" in res:
+        o = res["overhead"]
+        L += [f"Checkpoint cost per point: {o['store_point_ms']} ms to key and commit, "
+              f"{o['read_back_point_ms']} ms to read back into the table, against "
+              f"{o['solve_cap_point_ms']} ms to solve one cap sweep point ({o['points']} points timed).", ""]
     L += ["**Peak memory** of `mixwet sweep` (serial, streamed to the store and from it to CSV; "
           "tracemalloc counts Python allocations after the imports, maxrss is the whole process):", "",
           "| sweep | points | seconds (untraced) | tracemalloc peak [MiB] | maxrss [MiB] |", "|---|---|---|---|---|"]
@@ -425,6 +460,13 @@ def render(res: dict) -> str:
         p, t = m.get("plain", {}), m.get("traced", {})
         L.append(f"| {case} | {p.get('points')} | {p.get('seconds')} | {t.get('tracemalloc_peak_MiB')} "
                  f"| {p.get('maxrss_MiB')} |")
+    L += ["", "Tests that fail if any of this breaks (part of `python -m pytest`): "
+          "`tests/reliability/` (kill-and-resume of real processes with each signal, Dask worker and "
+          "scheduler loss, the loader fuzz and CSV dialects, this report against its json), "
+          "`tests/analysis/test_sweep_checkpoint.py` (resume, changed arguments, `--fresh`, atomic "
+          "output, fail-fast output check) and `tests/stress/test_runs_stress.py` (solve_many, "
+          "sweeps interrupted anywhere, every scheduler and Dask, bounded memory of the "
+          "store-and-stream path)."]
     return "\n".join(L) + "\n"
 
 
@@ -435,8 +477,12 @@ if __name__ == "__main__":
     ap.add_argument("--seed", type=int, default=None)
     ap.add_argument("--memory-child", default=None)
     ap.add_argument("--traced", action="store_true")
+    ap.add_argument("--render", action="store_true", help="only rewrite reliability.md from the json")
     a = ap.parse_args()
-    if a.memory_child:
+    if a.render:
+        res = json.loads((Path(a.out) / "reliability.json").read_text())
+        (Path(a.out) / "reliability.md").write_text(render(res))
+    elif a.memory_child:
         print(json.dumps(memory_child(a.memory_child, a.traced)))
     else:
         seed = a.seed if a.seed is not None else random.SystemRandom().randrange(2**31)

@@ -223,7 +223,7 @@ class Checkpoint:
             tmpdir = tempfile.mkdtemp(prefix="mixwet-run-")
             p = Path(tmpdir) / "points.sqlite"
         else:
-            p = Path(path)
+            p = writable_file("checkpoint", path)  # its folder exists or is made, and is writable
         status, message = "new", f"checkpoint: {p} (new)"
         if p.exists() and p.stat().st_size == 0:
             p.unlink()  # an empty file holds nothing to resume or to lose
@@ -244,7 +244,10 @@ class Checkpoint:
                 warnings.warn(message, MixwetWarning, stacklevel=3)
             if status != "resumed":
                 _remove_store(p)
-        conn = cls._connect(p)
+        try:
+            conn = cls._connect(p)
+        except sqlite3.Error as e:
+            raise InputError("checkpoint", str(p), f"a writable SQLite store ({e})") from None
         try:
             with conn:
                 conn.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")

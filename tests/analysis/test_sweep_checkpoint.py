@@ -200,3 +200,12 @@ def test_cli_parquet_output(tmp_path, whole):
                "--out", str(out), "--quiet"])
     assert rc == 0
     same(pd.read_parquet(out), whole)
+
+
+def test_checkpoint_in_a_new_folder_and_bad_places(tmp_path):
+    df = sweep(*ARGS, checkpoint=tmp_path / "new" / "deeper" / "s.sqlite", **KW)
+    assert len(df) == 12 and (tmp_path / "new" / "deeper" / "s.sqlite").exists()
+    with pytest.raises(InputError, match="checkpoint = .* existing directory"):
+        sweep(*ARGS, checkpoint=tmp_path, **KW)
+    with pytest.raises(InputError, match="a location this process can write to"):
+        sweep(*ARGS, checkpoint="/proc/mixwet-test/s.sqlite", **KW)
