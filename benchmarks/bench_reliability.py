@@ -302,15 +302,17 @@ MEMORY_CASES = {
 def memory_child(case: str, traced: bool) -> dict:
     """In this process: the CLI sweep ``case`` (serial), with tracemalloc if ``traced``.
     Returns peak traced memory [MiB] (Python allocations after the imports) and maxrss [MiB]."""
-    import resource
     import tracemalloc
 
-    import mixwet.analysis.sweep  # noqa: F401 - imports before tracing, as in a warm process
     from mixwet.cli import main
 
     args, n = MEMORY_CASES[case]
     d = tempfile.mkdtemp()
-    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    # a 2-point run first: imports and the property data tables loaded on first use are the
+    # same for any sweep and are not what is measured
+    main(["sweep", "--system", "methanol-water", *args[:1], "0,1", *args[2:], "--scheduler", "serial",
+          "--out", str(Path(d) / "warm.csv"), "--quiet"])
+    rss0 = _hwm()
     if traced:
         tracemalloc.start()
     t0 = time.perf_counter()
@@ -320,8 +322,43 @@ def memory_child(case: str, traced: bool) -> dict:
     peak = tracemalloc.get_traced_memory()[1] / 2**20 if traced else None
     return dict(case=case, points=n, rc=rc, seconds=round(dt, 1), traced=traced,
                 tracemalloc_peak_MiB=None if peak is None else round(peak, 2),
-                maxrss_before_MiB=round(rss0, 1),
-                maxrss_MiB=round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1))
+                maxrss_before_MiB=round(rss0, 1), maxrss_MiB=round(_hwm(), 1))
+
+
+def _hwm() -> float:
+    """Peak resident memory of this process [MiB] (VmHWM: reset by exec, unlike ru_maxrss, which
+    a child started by fork + exec inherits from its parent)."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def ode_retained(n: int = 2000) -> float:
+    """Memory [KiB] that each ``scipy.integrate.ode`` dop853 integration leaves allocated after
+    it is dropped and garbage-collected (the axisym tier's shooting uses one per shot)."""
+    import gc
+    import tracemalloc
+
+    import numpy as np
+    from scipy.integrate import ode
+
+    def f(t, y):
+        return -y
+
+    def run(k):
+        for _ in range(k):
+            r = ode(f).set_integrator("dop853", rtol=1e-10, atol=1e-8)
+            r.set_initial_value(np.array([1.0, 2.0]), 0.0)
+            r.integrate(1.0)
+        gc.collect()
+
+    run(5)
+    tracemalloc.start()
+    run(n)
+    kept = tracemalloc.get_traced_memory()[0]
+    tracemalloc.stop()
+    return round(kept / n / 1024, 3)
 
 
 def memory(case: str, traced: bool) -> dict:
@@ -397,6 +434,7 @@ def run(out: Path, quick: bool, seed: int) -> dict:
     print(json.dumps(res["fuzz"]), flush=True)
     cases = ["cap_1e3", "axisym_1e3"] if quick else ["cap_1e3", "cap_1e4", "axisym_1e3"]
     res["memory"] = [memory(c, traced) for c in cases for traced in (False, True)]
+    res["ode_retained_KiB"] = ode_retained()
     print(json.dumps(res["memory"]), flush=True)
     out.mkdir(parents=True, exist_ok=True)
     (out / "reliability.json").write_text(json.dumps(res, indent=1) + "\n")
@@ -452,14 +490,24 @@ def render(res: dict) -> str:
               f"{o['solve_cap_point_ms']} ms to solve one cap sweep point ({o['points']} points timed).", ""]
     L += ["**Peak memory** of `mixwet sweep` (serial, streamed to the store and from it to CSV; "
           "tracemalloc counts Python allocations after the imports, maxrss is the whole process):", "",
-          "| sweep | points | seconds (untraced) | tracemalloc peak [MiB] | maxrss [MiB] |", "|---|---|---|---|---|"]
+          "| sweep | points | seconds (untraced) | tracemalloc peak [MiB] | peak RSS before / after [MiB] |",
+          "|---|---|---|---|---|"]
     by = {}
     for m in res["memory"]:
         by.setdefault(m["case"], {})["traced" if m["traced"] else "plain"] = m
     for case, m in by.items():
         p, t = m.get("plain", {}), m.get("traced", {})
         L.append(f"| {case} | {p.get('points')} | {p.get('seconds')} | {t.get('tracemalloc_peak_MiB')} "
-                 f"| {p.get('maxrss_MiB')} |")
+                 f"| {p.get('maxrss_before_MiB')} / {p.get('maxrss_MiB')} |")
+    peaks = {m["case"]: m["tracemalloc_peak_MiB"] for m in res["memory"] if m["traced"]}
+    if "cap_1e3" in peaks and "cap_1e4" in peaks:
+        per = (peaks["cap_1e4"] - peaks["cap_1e3"]) * 1024 / 9000
+        L += ["", f"The store-and-stream path itself is flat in the number of points (the stress test "
+              "times it with solver-free rows: 1000 and 10000 points within 1.5x + 1 MiB). What grows, "
+              f"{per:.2f} KiB per point from 10^3 to 10^4 cap points, is the solver's: each "
+              f"`scipy.integrate.ode` dop853 integration leaves {res.get('ode_retained_KiB')} KiB "
+              "allocated after it is dropped and collected (scipy 1.17; measured here), and `auto`/`cap` "
+              "run one shooting integration per point for the gravity-error estimate."]
     L += ["", "Tests that fail if any of this breaks (part of `python -m pytest`): "
           "`tests/reliability/` (kill-and-resume of real processes with each signal, Dask worker and "
           "scheduler loss, the loader fuzz and CSV dialects, this report against its json), "
@@ -478,8 +526,15 @@ if __name__ == "__main__":
     ap.add_argument("--memory-child", default=None)
     ap.add_argument("--traced", action="store_true")
     ap.add_argument("--render", action="store_true", help="only rewrite reliability.md from the json")
+    ap.add_argument("--only-memory", action="store_true", help="redo the memory figures in the json")
     a = ap.parse_args()
-    if a.render:
+    if a.only_memory:
+        res = json.loads((Path(a.out) / "reliability.json").read_text())
+        res["memory"] = [memory(c, t) for c in MEMORY_CASES for t in (False, True)]
+        res["ode_retained_KiB"] = ode_retained()
+        (Path(a.out) / "reliability.json").write_text(json.dumps(res, indent=1) + "\n")
+        (Path(a.out) / "reliability.md").write_text(render(res))
+    elif a.render:
         res = json.loads((Path(a.out) / "reliability.json").read_text())
         (Path(a.out) / "reliability.md").write_text(render(res))
     elif a.memory_child:
