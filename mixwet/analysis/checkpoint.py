@@ -225,11 +225,11 @@ class Checkpoint:
         else:
             p = writable_file("checkpoint", path)  # its folder exists or is made, and is writable
         status, message = "new", f"checkpoint: {p} (new)"
-        if p.exists() and p.stat().st_size == 0:
-            p.unlink()  # an empty file holds nothing to resume or to lose
+        if p.exists() and (p.stat().st_size == 0 or cls._read_meta(p) == {}):
+            _remove_store(p)  # empty (a run killed while creating it): nothing to resume or lose
         if p.exists() and tmpdir is None:
             old = cls._read_meta(p)
-            if old is None:
+            if not old:
                 raise InputError("checkpoint", str(p), "a mixwet checkpoint store (this file is "
                                  "not one: move it away or choose another checkpoint path)")
             if fresh:
@@ -248,13 +248,14 @@ class Checkpoint:
             conn = cls._connect(p)
         except sqlite3.Error as e:
             raise InputError("checkpoint", str(p), f"a writable SQLite store ({e})") from None
-        try:
-            with conn:
-                conn.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
-                conn.execute("CREATE TABLE IF NOT EXISTS points (idx INTEGER PRIMARY KEY, "
-                             "key TEXT NOT NULL UNIQUE, ok INTEGER NOT NULL, row TEXT NOT NULL)")
-                meta = {"magic": _MAGIC, "run_key": key, "spec_full": json.dumps(full, sort_keys=True)}
-                conn.executemany("INSERT OR IGNORE INTO meta VALUES (?, ?)", meta.items())
+        try:  # tables and meta in one transaction: a store has both or is empty
+            conn.execute("BEGIN IMMEDIATE")
+            conn.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+            conn.execute("CREATE TABLE IF NOT EXISTS points (idx INTEGER PRIMARY KEY, "
+                         "key TEXT NOT NULL UNIQUE, ok INTEGER NOT NULL, row TEXT NOT NULL)")
+            meta = {"magic": _MAGIC, "run_key": key, "spec_full": json.dumps(full, sort_keys=True)}
+            conn.executemany("INSERT OR IGNORE INTO meta VALUES (?, ?)", meta.items())
+            conn.execute("COMMIT")
         except sqlite3.DatabaseError as e:
             conn.close()
             raise InputError("checkpoint", str(p), f"a writable SQLite store ({e})") from None
@@ -265,19 +266,23 @@ class Checkpoint:
 
     @staticmethod
     def _connect(p: Path) -> sqlite3.Connection:
-        conn = sqlite3.connect(p, timeout=30)
+        # autocommit mode: every statement is its own transaction unless BEGIN says otherwise
+        conn = sqlite3.connect(p, timeout=30, isolation_level=None)
         conn.execute("PRAGMA journal_mode=WAL")
         conn.execute("PRAGMA synchronous=NORMAL")
         return conn
 
     @staticmethod
     def _read_meta(p: Path) -> dict | None:
-        """The meta table of an existing store, or None if ``p`` is not a mixwet store."""
+        """The meta table of an existing store; ``{}`` for an SQLite file without any table;
+        None if ``p`` is not a mixwet store."""
         try:
             conn = sqlite3.connect(f"file:{p}?mode=ro", uri=True, timeout=30)
         except sqlite3.Error:
             return None
         try:
+            if conn.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()[0] == 0:
+                return {}
             meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
         except sqlite3.Error:
             return None
@@ -294,10 +299,9 @@ class Checkpoint:
     # --- writing and reading -----------------------------------------------------------------
     def put(self, idx: int, key: str, row: dict, ok: bool = True) -> None:
         """Store the point number ``idx`` (grid order) with point key ``key``: one transaction."""
-        text = _encode(row)
-        with self._conn:
-            self._conn.execute("INSERT OR REPLACE INTO points VALUES (?, ?, ?, ?)",
-                               (int(idx), key, int(bool(ok)), text))
+        text = _encode(row)  # one statement in autocommit mode: one atomic transaction
+        self._conn.execute("INSERT OR REPLACE INTO points VALUES (?, ?, ?, ?)",
+                           (int(idx), key, int(bool(ok)), text))
 
     def done(self) -> set[str]:
         """Point keys already stored."""

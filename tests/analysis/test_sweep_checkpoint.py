@@ -209,3 +209,11 @@ def test_checkpoint_in_a_new_folder_and_bad_places(tmp_path):
         sweep(*ARGS, checkpoint=tmp_path, **KW)
     with pytest.raises(InputError, match="a location this process can write to"):
         sweep(*ARGS, checkpoint="/proc/mixwet-test/s.sqlite", **KW)
+
+
+def test_a_store_killed_while_being_created_is_started_again(tmp_path, whole):
+    # an SQLite file without tables, as a run killed between creating the file and its tables
+    # leaves (the tables and their meta rows are one transaction)
+    p = tmp_path / "s.sqlite"
+    sqlite3.connect(p).execute("PRAGMA journal_mode=WAL").fetchall()
+    same(sweep(*ARGS, checkpoint=p, **KW), whole)
