@@ -488,8 +488,10 @@ def render(res: dict) -> str:
         L += [f"Checkpoint cost per point: {o['store_point_ms']} ms to key and commit, "
               f"{o['read_back_point_ms']} ms to read back into the table, against "
               f"{o['solve_cap_point_ms']} ms to solve one cap sweep point ({o['points']} points timed).", ""]
-    L += ["**Peak memory** of `mixwet sweep` (serial, streamed to the store and from it to CSV; "
-          "tracemalloc counts Python allocations after the imports, maxrss is the whole process):", "",
+    L += ["**Peak memory** of `mixwet sweep` (serial, streamed to the store and from it to CSV), "
+          "measured after a 2-point warm-up run in the same process (imports and the property data "
+          "loaded on first use are not the sweep's): tracemalloc's peak of Python allocations during "
+          "the sweep, and the process's peak resident memory (VmHWM) before and after it:", "",
           "| sweep | points | seconds (untraced) | tracemalloc peak [MiB] | peak RSS before / after [MiB] |",
           "|---|---|---|---|---|"]
     by = {}
@@ -503,11 +505,13 @@ def render(res: dict) -> str:
     if "cap_1e3" in peaks and "cap_1e4" in peaks:
         per = (peaks["cap_1e4"] - peaks["cap_1e3"]) * 1024 / 9000
         L += ["", f"The store-and-stream path itself is flat in the number of points (the stress test "
-              "times it with solver-free rows: 1000 and 10000 points within 1.5x + 1 MiB). What grows, "
+              "measures it with solver-free rows: 1000 and 10000 points within 1.5x + 1 MiB; the same "
+              "rows held in a list take about 23 MiB at 10000). What grows, "
               f"{per:.2f} KiB per point from 10^3 to 10^4 cap points, is the solver's: each "
               f"`scipy.integrate.ode` dop853 integration leaves {res.get('ode_retained_KiB')} KiB "
-              "allocated after it is dropped and collected (scipy 1.17; measured here), and `auto`/`cap` "
-              "run one shooting integration per point for the gravity-error estimate."]
+              "allocated after it is dropped and collected (scipy 1.17; measured here); the cap tier "
+              "runs one shooting integration per point for its gravity-error estimate, the axisym tier "
+              "several per point (its Newton iterations)."]
     L += ["", "Tests that fail if any of this breaks (part of `python -m pytest`): "
           "`tests/reliability/` (kill-and-resume of real processes with each signal, Dask worker and "
           "scheduler loss, the loader fuzz and CSV dialects, this report against its json), "
