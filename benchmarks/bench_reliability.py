@@ -396,7 +396,7 @@ def overhead(n: int = 2000) -> dict:
 
 # --- the report ---------------------------------------------------------------------------------
 
-def run(out: Path, quick: bool, seed: int) -> dict:
+def run(out: Path, quick: bool, seed: int, keep_memory: bool = False) -> dict:
     rng = random.Random(seed)
     work = Path(tempfile.mkdtemp(prefix="mixwet-reliability-"))
     res: dict = {"seed": seed, "quick": quick}
@@ -433,8 +433,13 @@ def run(out: Path, quick: bool, seed: int) -> dict:
     res["fuzz"] = fuzz_loader(300 if quick else 3000)
     print(json.dumps(res["fuzz"]), flush=True)
     cases = ["cap_1e3", "axisym_1e3"] if quick else ["cap_1e3", "cap_1e4", "axisym_1e3"]
-    res["memory"] = [memory(c, traced) for c in cases for traced in (False, True)]
-    res["ode_retained_KiB"] = ode_retained()
+    old = out / "reliability.json"
+    if keep_memory and old.exists():  # the slow part (~15 min), measured before on this code
+        prev = json.loads(old.read_text())
+        res["memory"], res["ode_retained_KiB"] = prev["memory"], prev["ode_retained_KiB"]
+    else:
+        res["memory"] = [memory(c, traced) for c in cases for traced in (False, True)]
+        res["ode_retained_KiB"] = ode_retained()
     print(json.dumps(res["memory"]), flush=True)
     out.mkdir(parents=True, exist_ok=True)
     (out / "reliability.json").write_text(json.dumps(res, indent=1) + "\n")
@@ -531,6 +536,8 @@ if __name__ == "__main__":
     ap.add_argument("--traced", action="store_true")
     ap.add_argument("--render", action="store_true", help="only rewrite reliability.md from the json")
     ap.add_argument("--only-memory", action="store_true", help="redo the memory figures in the json")
+    ap.add_argument("--keep-memory", action="store_true", help="everything but the memory figures, "
+                    "which are kept from the json")
     a = ap.parse_args()
     if a.only_memory:
         res = json.loads((Path(a.out) / "reliability.json").read_text())
@@ -545,4 +552,4 @@ if __name__ == "__main__":
         print(json.dumps(memory_child(a.memory_child, a.traced)))
     else:
         seed = a.seed if a.seed is not None else random.SystemRandom().randrange(2**31)
-        run(Path(a.out), a.quick, seed)
+        run(Path(a.out), a.quick, seed, keep_memory=a.keep_memory)
