@@ -1,8 +1,11 @@
 """Reliability of long runs: kill-and-resume trials, Dask worker and scheduler loss, fuzzing of
 the measured-data loader, and peak memory of large sweeps. Writes the report section.
 
-    python benchmarks/bench_reliability.py --out benchmarks/report        # about 10 min on 2 cores
-    python benchmarks/bench_reliability.py --quick --out /tmp/rel         # about 2 min
+    python benchmarks/bench_reliability.py --out benchmarks/report    # ~35 min on 2 shared cores
+    python benchmarks/bench_reliability.py --quick --out /tmp/rel     # ~8 min
+    python benchmarks/bench_reliability.py --keep-memory             # trials only (~23 min)
+
+The memory figures take ~13 of the 35 minutes (a traced 10^4-point sweep runs ~7 min).
 
 Writes ``<out>/reliability.md`` (the "Reliability" section of the benchmark report, to be
 included as it is) and ``<out>/reliability.json`` (the same figures). The trial functions here

@@ -253,6 +253,7 @@ class Checkpoint:
             conn.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
             conn.execute("CREATE TABLE IF NOT EXISTS points (idx INTEGER PRIMARY KEY, "
                          "key TEXT NOT NULL UNIQUE, ok INTEGER NOT NULL, row TEXT NOT NULL)")
+            conn.execute("CREATE TABLE IF NOT EXISTS objects (key TEXT PRIMARY KEY, blob BLOB NOT NULL)")
             meta = {"magic": _MAGIC, "run_key": key, "spec_full": json.dumps(full, sort_keys=True)}
             conn.executemany("INSERT OR IGNORE INTO meta VALUES (?, ?)", meta.items())
             conn.execute("COMMIT")
@@ -392,6 +393,30 @@ class Checkpoint:
         w = pd.DataFrame(rows, columns=names)
         return names, dict(w.dtypes)
 
+    def put_object(self, key: str, obj) -> None:
+        """Store a solved result object (a :class:`~mixwet.DropResult`, a footprint result, a
+        failure value ...) under its task key: one transaction. Pickled, so arrays and nested
+        objects come back bit for bit; read back only as mixwet, numpy and builtin types."""
+        import pickle
+
+        self._conn.execute("INSERT OR REPLACE INTO objects VALUES (?, ?)",
+                           (key, sqlite3.Binary(pickle.dumps(obj, protocol=5))))
+
+    def get_objects(self, keys) -> dict:
+        """The stored objects among ``keys``: ``{key: object}``."""
+        want = list(dict.fromkeys(keys))
+        out = {}
+        for j in range(0, len(want), 500):  # SQLite's limit on bound parameters
+            part = want[j:j + 500]
+            q = f"SELECT key, blob FROM objects WHERE key IN ({','.join('?' * len(part))})"
+            for k, blob in self._conn.execute(q, part):
+                out[k] = _loads(blob)
+        return out
+
+    def count_objects(self) -> int:
+        """Number of stored objects."""
+        return self._conn.execute("SELECT COUNT(*) FROM objects").fetchone()[0]
+
     # --- closing -------------------------------------------------------------------------------
     def close(self) -> None:
         """Close the store (a temporary one is removed)."""
@@ -409,6 +434,32 @@ class Checkpoint:
 
     def __exit__(self, *exc):
         self.close()
+
+
+# what a stored object may be rebuilt from: mixwet's own classes, numpy arrays and scalars, and
+# plain containers; anything else in a store (one not written by mixwet) is refused, not run
+_SAFE_MODULES = ("mixwet.", "numpy.", "numpy")
+_SAFE_BUILTINS = {"dict", "list", "tuple", "set", "frozenset", "complex", "float", "int", "str",
+                  "bytes", "bytearray", "bool", "slice", "range", "getattr"}
+
+
+def _loads(blob: bytes):
+    import io
+    import pickle
+
+    class Restricted(pickle.Unpickler):
+        def find_class(self, module, name):
+            if (module == "builtins" and name in _SAFE_BUILTINS) or module == "copyreg" \
+                    or module == "collections" and name == "OrderedDict" \
+                    or module.startswith(_SAFE_MODULES) and module.split(".")[0] in ("mixwet", "numpy"):
+                return super().find_class(module, name)
+            raise pickle.UnpicklingError(f"a checkpoint object may not hold {module}.{name}")
+
+    try:
+        return Restricted(io.BytesIO(blob)).load()
+    except (pickle.UnpicklingError, AttributeError, ImportError, EOFError, ValueError) as e:
+        raise InputError("checkpoint", "an object in the store", "objects written by this "
+                         f"version of mixwet ({e}); rerun with fresh=True (--fresh)") from None
 
 
 def _typename(v) -> str:
