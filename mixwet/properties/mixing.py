@@ -9,7 +9,8 @@
   ``chemicals.interface.Diguilio_Teja`` (pure sigma at the normal boiling points, mole-fraction
   averaged Tb and Tc). A corresponding-states estimate: its pure-component limits are not
   the pure correlations (e.g. +10 % for water at 298 K), exactly as in chemicals.
-* ``"butler"``: Butler's equation with Dortmund UNIFAC (:mod:`mixwet.properties.butler`).
+* ``"butler"``: Butler's equation with Dortmund-UNIFAC bulk activities and, by default, an
+  ideal surface monolayer (:mod:`mixwet.properties.butler`).
 * ``"fit"``: a correlation fitted to measured data (:mod:`mixwet.properties.fit`).
 
 References
@@ -135,7 +136,7 @@ def mixture_sigma(system, x, T, model: str = "ideal", basis: str = "mole", *, fi
         Composition basis of ``x``: ``"mole"``, ``"mass"``, ``"volume"`` or a percent form.
     fit : SigmaFit, optional
         For ``model="fit"``: the fitted correlation to use; default the fit to the bundled
-        measured data of the system (only methanol + water has one).
+        measured data of the system (methanol + water, ethanol + water, methanol + ethanol).
     extrapolate : bool
         Allow temperatures outside the pure-component correlations' ranges.
     return_surface : bool

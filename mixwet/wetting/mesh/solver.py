@@ -3,7 +3,7 @@
 Pipeline: scale the scene (length V^(1/3), tension gamma_lv) -> build ring meshes on the
 spherical cap at two or three resolutions n0 = n1/2, n1, n2 = 2 n1 -> Newton-KKT minimum
 at exact volume on each (the coarser solution seeds the finer) -> quality maintenance of
-levels the solution has deformed (:mod:`.remesh`) -> measure -> Richardson
+levels the solution has deformed (:mod:`.maintenance`) -> measure -> Richardson
 extrapolation of every scalar output with the h^2 law of linear elements -> error
 estimate from the change of the extrapolated value between level pairs.
 """
@@ -20,9 +20,9 @@ from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Flat, Grooved, Striped
 from .build import build_from_profile, cap_profile, cap_table, profile_table
+from .maintenance import maintain_quality
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
-from .remesh import maintain_quality
 from .wall import striped_wall, uniform_wall
 
 __all__ = ["solve_mesh", "rings_for_tol"]
@@ -85,6 +85,11 @@ def _wall_and_start(scene, L, delta):
                      "solve_mesh and the effective model; Evolver export takes Flat or Striped)")
 
 
+# public name for the Evolver export (mixwet.io.evolver), until the wall terms move to
+# the mesh problem a substrate builds
+wall_and_start = _wall_and_start
+
+
 def _start_profile(theta0, bond, kind):
     """Dense (r, z) profile from the apex for the initial mesh: the spherical cap, or the
     axisymmetric Young-Laplace drop at the same Bond number (scaled units, V = 1)."""
@@ -115,7 +120,8 @@ def _level(scene_d, n, theta0, seeds=(), force=False, coarse=None):
 
         m = build_graded(r, z, n, grading_eps(r, z, n, scene_d["line_factor"]))
     else:
-        m = build_from_profile(r, z, n, table=scene_d.get("table"))
+        m = build_from_profile(r, z, n, table=scene_d.get("table"),
+                               stretch=scene_d.get("stretch", 1.0))
     if scene_d.get("y0"):   # centre the drop on a stripe: the symmetric position
         m.X[:, 1] += scene_d["y0"]
     groove = scene_d.get("groove")
@@ -208,16 +214,6 @@ def _interp_rings(uv_c, s_c, uv_f):
     t = (u_f - rings[k]) / (rings[k + 1] - rings[k])
     idx = np.arange(len(uv_f))
     return (1 - t) * vals[k, idx] + t * vals[k + 1, idx]
-
-
-def _groove_mode(scene, grooves):
-    """"explicit" or "effective" for a grooved scene (see
-    :func:`.substrates.grooves.auto_mode` for what "auto" picks)."""
-    if grooves != "auto":
-        return grooves
-    from .substrates.grooves import auto_mode
-
-    return auto_mode(scene)
 
 
 def _groove_rings(scene, n1, delta=None):
@@ -349,7 +345,8 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         (:mod:`mixwet.wetting.mesh.substrates.effective`); "auto" takes explicit for
         drops of base radius up to 100 pitches (sinusoids) or 10 pitches (rectangular),
         falling back to effective where both apply and the explicit solve fails
-        (``extra["explicit_failure"]`` then says why).
+        (``extra["explicit_failure"]`` then says why); ``extra["auto"]`` records the
+        choice and its margin (:func:`.substrates.grooves.auto_choice`).
 
     Returns
     -------
@@ -359,7 +356,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         the ring-averaged (r, z) [m] from the contact line to the apex; ``extra`` holds
         the per-level values, the contact line ``contact_line`` (m, 3) [m], the mesh
         quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
-        angle before / after, see :func:`.remesh.maintain_quality`) and the Newton residual
+        angle before / after, see :func:`.maintenance.maintain_quality`) and the Newton residual
         history.
 
     Raises
@@ -394,20 +391,26 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
     gamma = float(scene.surface_tension)
     groove, line_factor = None, 1.0
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None:
-        asked, grooves = grooves, _groove_mode(scene, grooves)
-        from .substrates.grooves import effective_applies
+        if grooves == "auto":
+            # the choice and its margin (distance of the base radius from the explicit
+            # model's limit) go into extra["auto"]; where both models apply, auto falls back
+            # to the effective one if the explicit one cannot solve the scene (and says why)
+            from .substrates.grooves import auto_choice, effective_applies
 
-        if asked == "auto" and grooves == "explicit" and effective_applies(scene):
-            # where both models apply, auto falls back to the effective one if the
-            # explicit one cannot solve the scene (and says so in extra)
+            choice_ = auto_choice(scene)
             kw = dict(rings=rings, extrapolate=extrapolate, delta=delta, gtol=gtol,
                       maxiter=maxiter)
-            try:
-                return solve_mesh(scene, tol, grooves="explicit", **kw)
-            except ConvergenceError as e:
-                r = solve_mesh(scene, tol, grooves="effective", **kw)
-                return r.replace(extra=dict(r.extra, explicit_failure=str(e)),
-                                 wall_time=time.perf_counter() - t0)
+            more = {}
+            if choice_["mode"] == "explicit" and effective_applies(scene):
+                try:
+                    r = solve_mesh(scene, tol, grooves="explicit", **kw)
+                except ConvergenceError as e:
+                    r = solve_mesh(scene, tol, grooves="effective", **kw)
+                    more["explicit_failure"] = str(e)
+            else:
+                r = solve_mesh(scene, tol, grooves=choice_["mode"], **kw)
+            return r.replace(extra=dict(r.extra, auto=choice_, **more),
+                             wall_time=time.perf_counter() - t0)
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0 and _wall is None \
             and grooves == "explicit":
         from .substrates.grooves import explicit_setup
@@ -431,6 +434,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
                "isotropic": isinstance(scene.substrate, Flat) or (
                    isinstance(scene.substrate, Grooved) and scene.substrate.depth == 0.0),
                "maxiter": int(maxiter), "line_factor": line_factor,
+               "stretch": float(wextra.get("start_stretch", 1.0)),
                "state": {"scene": scene, "volume": float(scene.volume)}}
     bond = scene_d["bond"]
     kind = "axisym" if (bond > 2.0 or theta0 > 150.0) else "cap"
@@ -483,10 +487,13 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         spoke = () if scene_d["isotropic"] or not all(s.get("hex", False) for s in lv) else (
             "base_diameter_parallel",)
         keys, best, err_vec, raw = _extrapolate(lv, levels, extrapolate, spoke)
-        if scene_d.get("groove") is not None:
+        if scene_d.get("groove") is not None or isinstance(scene.substrate, Striped):
+            # lines pinned at groove or stripe edges: levels need not converge like h^2
             from .substrates.grooves import observed_order_error
 
-            err_vec = observed_order_error(raw, err_vec, keys)
+            err_vec = observed_order_error(raw, err_vec, keys, skip=spoke,
+                                           below=math.inf if scene_d.get("groove") is not None
+                                           else 1.5)
         err = _estimate(keys, best, err_vec)
         if err <= tol or rings is not None:
             break
@@ -522,6 +529,11 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         "extrapolated": bool(extrapolate),
         **wextra,
     }
+    if "continuation" in sols[0]["info"]:
+        # depth continuation of the first groove level: the steps and the fewest Newton
+        # iterations any step left unused (the margin by which the level converged)
+        extra["continuation"] = sols[0]["info"]["continuation"]
+        extra["continuation_margin"] = sols[0]["info"]["continuation_margin"]
     apar, aper = out["contact_angle_parallel"], out["contact_angle_perpendicular"]
     profile = None
     if scene_d["isotropic"]:

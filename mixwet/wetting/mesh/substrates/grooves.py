@@ -142,14 +142,18 @@ def check_start(X, T, D, state):
             "follow)", 0, float(q["min_quality"]), dict(state, quality=q))
 
 
-def observed_order_error(raw, err_vec, keys):
-    """Raise the error estimate where the levels do not converge like h^2 (explicit grooves).
+def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
+    """Raise the error estimate where the levels do not converge like h^2 (explicit grooves
+    and chemical stripes).
 
     The solver's estimate assumes the h^2 law of linear elements. On grooves the contact
     line follows terraces and steps whose positions can shift between levels, and the raw
     values were measured to change by the same amount at every doubling (depth/pitch 0.2,
     20 grooves wide: the base diameter along the grooves by 1.5e-3 per doubling from 56 to
-    224 rings), where an h^2 extrapolation means nothing. From the three levels
+    224 rings), where an h^2 extrapolation means nothing. On stripes the line pins at the
+    smoothed stripe edges alike: the stability grid's striped case (stripes at 120 deg,
+    width/period 0.3, tol 1e-2) had an h^2 estimate of 9.7e-4 while the solve with twice
+    the rings differed by 1.7e-3 (contact area; this estimate: 4.5e-3). From the three levels
     n/2, n, 2n with differences d01 = r_n - r_n/2 and d12 = r_2n - r_n the observed order
     is p = log2(d01 / d12); where it falls below 2 the estimate becomes Roache's
     three-grid GCI with that order, 1.25 |d12| / (2^p - 1) (p floored at 0.5), and for an
@@ -165,6 +169,15 @@ def observed_order_error(raw, err_vec, keys):
     keys : list of str
         Output names; the contact angles (O(h) by design) and the volume (exact) are left
         alone.
+    skip : tuple of str
+        Further outputs left alone: those the solver already fits with their own law (the
+        spoke diameter, (1, h^2, h^2 ln h), whose estimate was measured 10-37x the true
+        error on the striped benchmark scene).
+    below : float
+        Raise only outputs whose observed order is below this (default: all). For stripes
+        1.5: a sequence near the h^2 law (measured p = 1.9 for the apex height of the
+        striped benchmark scene, whose extrapolated error was 1e-5) is left to the
+        extrapolation, whose error is far below the raw level's that the GCI measures.
 
     Examples
     --------
@@ -180,7 +193,7 @@ def observed_order_error(raw, err_vec, keys):
     d01, d12 = raw[1] - raw[0], raw[2] - raw[1]
     scale = np.maximum(np.abs(raw).max(0), 1e-300)
     for j, k in enumerate(keys):
-        if k.startswith("contact_angle") or k == "volume":
+        if k.startswith("contact_angle") or k == "volume" or k in skip:
             continue
         a, b = d01[j], d12[j]
         if max(abs(a), abs(b)) <= 1e-12 * scale[j]:
@@ -189,6 +202,8 @@ def observed_order_error(raw, err_vec, keys):
             e = max(abs(a), abs(b))
         else:
             p = math.log2(abs(a) / abs(b)) if b != 0 else 2.0
+            if p >= below:
+                continue
             p = min(max(p, 0.5), 2.0)
             e = 1.25 * abs(b) / (2.0 ** p - 1.0)
         out[j] = max(out[j], e)
@@ -276,12 +291,26 @@ def effective_applies(scene) -> bool:
     return cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w)) >= 10 * sub.pitch
 
 
+def auto_choice(scene) -> dict:
+    """Auto's choice for a grooved scene and its margin.
+
+    Returns ``{"mode", "base_radius_pitches", "limit_pitches", "margin"}``: the Young-cap
+    base radius in pitches [-], the explicit model's limit AUTO_EXPLICIT_PITCHES [-], and
+    the relative distance from it, ``|radius / limit - 1|`` [-]. The choice depends on the
+    scene's geometry alone (closed forms, no solve), so round-off changes it only for a
+    scene within ~1e-15 of the limit, which the margin shows.
+    """
+    sub = scene.substrate
+    lim = AUTO_EXPLICIT_PITCHES[sub.profile]
+    a = _base_radius(scene) / sub.pitch
+    return {"mode": "explicit" if a <= lim else "effective", "base_radius_pitches": a,
+            "limit_pitches": lim, "margin": abs(a / lim - 1.0)}
+
+
 def auto_mode(scene) -> str:
     """"explicit" for drops of base radius up to AUTO_EXPLICIT_PITCHES pitches, else
-    "effective"."""
-    sub = scene.substrate
-    return ("explicit" if _base_radius(scene) <= AUTO_EXPLICIT_PITCHES[sub.profile] * sub.pitch
-            else "effective")
+    "effective" (:func:`auto_choice`)."""
+    return auto_choice(scene)["mode"]
 
 
 # contact-line vertices per groove crossing on the coarsest level (4 was tried at 200
@@ -342,37 +371,74 @@ def laid_on(mesh, groove):
     return X
 
 
-# depth continuation of the first level of wide drops: depth fractions 1/16, 1/8, .., 1
-_CONTINUATION = (0.25, 0.5, 0.75, 1.0)
+# depth continuation of the first level of wide drops. A step is accepted only if Newton
+# converges from the previous minimum within _STEP_BUDGET iterations: then the start lies in
+# the quadratic basin of the continued minimum and the line stays on one branch. A step that
+# needs more is retried at half the depth increment (from the same minimum), one that
+# converges within _EASY_STEP iterations doubles the next increment. Measured (200 grooves
+# wide, depth/pitch 0.05, 20 graded rings): the fixed steps 1/4, 1/2, 3/4, 1 stalled at 1/4
+# on an AMD EPYC (residual 6e-4 rising to 1.9e-3 after 60 iterations, the same commit
+# converged on an Intel Xeon: the outcome hung on round-off); steps 1/16, 1/8, 1/4, 1/2, 1
+# took 12, 7, 6, 8, 13 iterations.
+_FIRST_STEP = 1.0 / 16.0
+_MIN_STEP = 1.0 / 512.0
+_STEP_BUDGET = 20
+_EASY_STEP = 10
 
 
 def solve_by_depth_continuation(make_problem, groove, options):
-    """First (coarsest) level of a wide drop: Newton from the cap laid onto the full-depth
-    grooves was measured to stall (100 and 200 grooves wide, depth/pitch 0.1: residual
-    1e-2 and 7e-2 after 60 iterations), the contact line's hundreds of vertices each
-    starting anywhere on a groove flank. The depth is raised instead through the fractions
-    _CONTINUATION (doubling), each solve starting from the previous minimum, so the
-    line follows one branch of minima from the flat Wenzel cap (at depth -> 0 the Wenzel
-    cap is the minimum). Returns (problem, s, pressure, info) at the full depth, info
-    counting the Newton iterations of all steps.
+    """First (coarsest) level of a wide drop, by continuation in the groove depth.
+
+    Newton from the cap laid onto the full-depth grooves was measured to stall (100 and 200
+    grooves wide, depth/pitch 0.1: residual 1e-2 and 7e-2 after 60 iterations), the contact
+    line's hundreds of vertices each starting anywhere on a groove flank. The depth is
+    raised instead from the flat Wenzel cap (the minimum at depth -> 0) in steps from
+    _FIRST_STEP, each solve starting from the previous minimum; a step Newton does not
+    finish within _STEP_BUDGET iterations is halved (down to _MIN_STEP), one it finishes
+    within _EASY_STEP doubles the next. So the line follows one branch of minima, and
+    whether the level converges does not hang on a Newton solve at the edge of its
+    budget. Returns (problem, s, pressure, info) at the full depth; info counts the Newton
+    iterations of all steps and lists the steps as ``continuation`` [(depth fraction,
+    iterations)] and ``continuation_margin``, the fewest iterations any accepted step left
+    unused in its budget [-].
 
     Raises
     ------
     ConvergenceError
-        From the step that failed, its state saying which (``depth_fraction``).
+        When a step would fall below _MIN_STEP; its state says at which depth fraction.
     """
+    from ....errors import ConvergenceError
     from ..newton import minimise
 
-    s, its, hist = None, 0, []
-    for t in _CONTINUATION:
-        g = groove if t == 1.0 else groove.scaled(t)
+    s, t, dt, its, hist, steps, failed = None, 0.0, _FIRST_STEP, 0, [], [], 0
+    budget = min(_STEP_BUDGET, int(options["maxiter"]))
+    while t < 1.0:
+        t_try = min(1.0, t + dt)
+        g = groove if t_try == 1.0 else groove.scaled(t_try)
         prob = make_problem(g)
-        st = dict(options.get("state") or {}, depth_fraction=t)
-        s, p, info = minimise(prob, s, gtol=options["gtol"], maxiter=options["maxiter"],
-                              state=st)
+        st = dict(options.get("state") or {}, depth_fraction=t_try)
+        try:
+            s_new, p, info = minimise(prob, s, gtol=options["gtol"], maxiter=budget, state=st)
+        except ConvergenceError as e:
+            its += e.iterations
+            failed += 1
+            dt *= 0.5
+            if dt < _MIN_STEP:
+                raise ConvergenceError(
+                    f"explicit grooves: depth continuation stalled at depth fraction {t:.4g} "
+                    f"(no step >= {_MIN_STEP:g} converged within {budget} Newton iterations)",
+                    its, e.residual, dict(e.state, depth_fraction=t, continuation=steps)
+                ) from None
+            continue
+        s, t = s_new, t_try
         its += info["iterations"]
         hist += info["history"]
-    return prob, s, p, dict(info, iterations=its, history=hist)
+        steps.append((t, info["iterations"]))
+        if info["iterations"] <= _EASY_STEP:
+            dt *= 2.0
+    margin = budget - max(k for _, k in steps)
+    return prob, s, p, dict(info, iterations=its, history=hist, continuation=steps,
+                            continuation_margin=margin, continuation_retries=failed)
 
 
 def no_maintenance(q):
