@@ -65,15 +65,16 @@ def table_text(path, drop=("solve_seconds",)) -> str:
     return "\n".join(",".join(r[j] for j in keep) for r in rows)
 
 
-def store_state(path) -> tuple[str, int]:
-    """(SQLite integrity check, number of points) of a checkpoint store ("absent", 0 if none)."""
+def store_state(path, table: str = "points") -> tuple[str, int]:
+    """(SQLite integrity check, number of rows in ``table``) of a checkpoint store ("absent", 0
+    if none)."""
     if not Path(path).exists():
         return "absent", 0
     conn = sqlite3.connect(path, timeout=30)
     try:
         ok = conn.execute("PRAGMA integrity_check").fetchone()[0]
         try:
-            n = conn.execute("SELECT COUNT(*) FROM points").fetchone()[0]
+            n = conn.execute(f"SELECT COUNT(*) FROM {table}").fetchone()[0]
         except sqlite3.OperationalError:  # killed between creating the file and its tables
             n = 0
         return ok, n
@@ -158,11 +159,15 @@ DASK_ARGS = dict(system="methanol-water", x=[i / 59 for i in range(60)], T=[293.
                  volume=1e-9, substrate="polycarbonate", method="cap", tol=0.05)  # 120 points
 
 
-def _count(store) -> int:
+def _count_objects(store) -> int:
+    return _count(store, "objects")
+
+
+def _count(store, table: str = "points") -> int:
     try:
         conn = sqlite3.connect(f"file:{store}?mode=ro", uri=True, timeout=5)
         try:
-            return conn.execute("SELECT COUNT(*) FROM points").fetchone()[0]
+            return conn.execute(f"SELECT COUNT(*) FROM {table}").fetchone()[0]
         finally:
             conn.close()
     except sqlite3.Error:

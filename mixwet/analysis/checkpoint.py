@@ -72,7 +72,7 @@ def canonical(value: Any) -> Any:
         return [canonical(v) for v in value]
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         d = {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
-        return {"__type__": type(value).__qualname__, **d}
+        return {"__type__": f"{type(value).__module__}.{type(value).__qualname__}", **d}
     tolist = getattr(value, "tolist", None)  # numpy arrays and scalars
     if callable(tolist):
         return canonical(tolist())

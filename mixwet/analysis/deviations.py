@@ -126,7 +126,7 @@ def deviations(system: str = "methanol-water", concentrations=None, T: float = 2
     **options
         Keyword options of :func:`run_deviations`: ``surface``, ``eos``, ``ideal_eos``,
         ``footprint``, ``tol``, ``gravity`` [m/s^2], ``normalise``, ``k``, ``scheduler``,
-        ``workers``, ``progress``.
+        ``workers``, ``progress``, ``checkpoint``, ``fresh``.
 
     Returns
     -------
@@ -169,7 +169,7 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
                    method: str = "auto", tol: float | None = None,
                    gravity: float = STANDARD_GRAVITY, normalise="first", k: float = 3.0,
                    scheduler: Any = "serial", workers: int | None = None,
-                   progress: bool = False) -> DeviationRun:
+                   progress: bool = False, checkpoint=None, fresh: bool = False) -> DeviationRun:
     """:func:`deviations` keeping the solved drops (for the figures).
 
     Parameters
@@ -208,6 +208,15 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
         Local workers.
     progress : bool
         tqdm progress bar on stderr.
+    checkpoint : str or path, optional
+        A checkpoint store (SQLite file, see :mod:`mixwet.analysis.checkpoint`): every solved
+        drop and footprint inverse is stored as it completes, under a key of its exact inputs
+        and the mixwet version; a rerun with the same arguments solves only what is missing
+        and gives the same table as an uninterrupted run. A store of a run with other
+        arguments (those that change a solve: not ``normalise``, ``k`` or the scheduler) is
+        replaced, with a :class:`~mixwet.errors.MixwetWarning`.
+    fresh : bool
+        Ignore the results in ``checkpoint`` and solve everything again.
 
     Returns
     -------
@@ -216,9 +225,13 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
         ``simulated`` and ``meta``.
     """
     opts = _options(locals())
-    ctx, mv, meas = _context(opts)
-    sides = _side_inputs(ctx, mv, opts)
-    results = _solve_sides(ctx, sides, opts)
+    opts["store"] = _LazyStore(opts)  # opened at the first solve: bad input creates no file
+    try:
+        ctx, mv, meas = _context(opts)
+        sides = _side_inputs(ctx, mv, opts)
+        results = _solve_sides(ctx, sides, opts)
+    finally:
+        opts["store"].close()
     tab = _tabulate(ctx, sides, results, meas, opts)
     support = _normalise_step(tab, opts["normalise"])
     series = _propagate(tab, ctx, sides, results, opts["normalise"], support)
@@ -253,7 +266,56 @@ def _options(kw) -> dict:
     o["normalise"] = _check_normalise(o["normalise"])
     o["normalise_label"] = str(kw["normalise"])
     o["sub"] = _substrate_for(o["substrate"], o["surface"])
+    from .sweep import _kind
+
+    _kind(o["scheduler"])  # a bad scheduler is an input error before a store is created
     return o
+
+
+class _LazyStore:
+    """The run's checkpoint store, opened when first asked for (None without ``checkpoint``)."""
+
+    def __init__(self, o):
+        self.o, self.store, self.opened = o, None, False
+
+    def __call__(self):
+        if not self.opened:
+            self.store, self.opened = _open_store(self.o), True
+        return self.store
+
+    def close(self):
+        if self.store is not None:
+            self.store.close()
+
+
+def _open_store(o):
+    """The run's checkpoint store (None without ``checkpoint``), keyed by the options that
+    change a solve; measured data by their content."""
+    if o["checkpoint"] is None:
+        return None
+    from .checkpoint import Checkpoint
+
+    keys = ("system", "concentrations", "T", "substrate", "volume", "surface", "basis", "models",
+            "eos", "ideal_eos", "footprint", "method", "tol", "gravity")
+    spec = {k: o[k] for k in keys}
+    spec["measured"] = _measured_key(o["measured"])
+    return Checkpoint.open(o["checkpoint"], "deviations", spec, fresh=o["fresh"])
+
+
+def _measured_key(measured):
+    """What identifies measured data: a DataFrame or a file by its content, a bundled set by
+    its name (the data ship with the mixwet version, which is in the key)."""
+    import hashlib
+    from pathlib import Path
+
+    if measured is None:
+        return None
+    if hasattr(measured, "to_csv"):
+        return {"table_sha256": hashlib.sha256(measured.to_csv(index=False).encode()).hexdigest()}
+    p = Path(str(measured))
+    if p.is_file():
+        return {"file": str(p.resolve()), "sha256": hashlib.sha256(p.read_bytes()).hexdigest()}
+    return {"name": str(measured)}
 
 
 # --- step 1: inputs of each side ----------------------------------------------------------
@@ -335,7 +397,8 @@ def _side_inputs(ctx, mv, o) -> _Sides:
     if fp.wanted:
         fp.results.update(zip(fp.wanted, solve_tasks(fp.wanted, scheduler=o["scheduler"],
                                                      workers=o["workers"], progress=o["progress"],
-                                                     desc=f"{ctx.system} footprints"), strict=True))
+                                                     desc=f"{ctx.system} footprints",
+                                                     store=o["store"]()), strict=True))
         fp.wanted = []
     ideal, sim, sp, ip = build()
     if fp.wanted:  # every footprint was listed on the first pass
@@ -360,7 +423,7 @@ def _side_inputs(ctx, mv, o) -> _Sides:
 # --- step 2: solve ------------------------------------------------------------------------
 
 def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
-                progress: bool = False, desc: str = "drops") -> list:
+                progress: bool = False, desc: str = "drops", store=None) -> list:
     """Solve drop tasks (:class:`DropTask`) and footprint inverses
     (:class:`~mixwet.analysis.deviation_inputs.FootprintTask`), in order.
 
@@ -370,6 +433,9 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
         The tasks (picklable).
     scheduler, workers, progress, desc
         See :func:`mixwet.analysis.sweep.parallel_map`.
+    store : Checkpoint, optional
+        A checkpoint store (:class:`mixwet.analysis.checkpoint.Checkpoint`): tasks found in it
+        are not solved again, and every new result is stored as it completes.
 
     Returns
     -------
@@ -377,12 +443,30 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
         A :class:`~mixwet.DropResult` or :class:`~mixwet.FootprintResult` per task, or a
         :class:`SolveFailure` where it could not be solved.
     """
-    from .sweep import parallel_map
+    from .sweep import iter_map
 
+    tasks = list(tasks)
     if not tasks:
         return []
-    return parallel_map(_run_task, list(tasks), scheduler=scheduler, workers=workers,
-                        progress=progress, desc=desc)
+    keys = [_task_key(t) for t in tasks] if store is not None else [None] * len(tasks)
+    have = store.get_objects(keys) if store is not None else {}
+    out = [have.get(k) if k is not None else None for k in keys]
+    todo = [(i, t) for i, t in enumerate(tasks) if keys[i] is None or keys[i] not in have]
+    for i, r in iter_map(_run_task, todo, len(todo), scheduler=scheduler, workers=workers,
+                         progress=progress, desc=desc, done=len(tasks) - len(todo)):
+        if store is not None:
+            store.put_object(keys[i], r)
+        out[i] = r
+    return out
+
+
+def _task_key(task) -> str:
+    """Key of a solve task: its exact inputs (scene, tier, tol; or the footprint's inputs) and
+    the mixwet version."""
+    from .. import __version__
+    from .checkpoint import digest
+
+    return digest({"mixwet": __version__, "task": task})
 
 
 def _run_task(task):
@@ -441,7 +525,7 @@ def _solve_sides(ctx, sides: _Sides, o) -> dict:
         add(("ideal", j), inp, solvable(inp))
     tasks = [_drop_tasks(ctx, inp, o, [i])[0] for _, i, inp in jobs]
     solved = solve_tasks(tasks, scheduler=o["scheduler"], workers=o["workers"],
-                         progress=o["progress"], desc=f"{ctx.system} drops")
+                         progress=o["progress"], desc=f"{ctx.system} drops", store=o["store"]())
     out = {"ideal": [None] * n, "sim": [None] * n}
     for j in range(len(sides.sim_pert)):
         out[("sim", j)] = [None] * n

@@ -458,6 +458,7 @@ def sweep_store(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, ba
     opts = dict(basis=basis, model=model, eos=eos, method=method, tol=tol)
     spec = dict(system=system, x=xs, T=Ts, volume=Vs, substrate=subs, **opts)
     n = len(xs) * len(Ts) * len(Vs) * len(subs)
+    _check_inputs(system, xs, Ts, Vs, subs, opts)
     ck = Checkpoint.open(checkpoint, "sweep", spec, fresh=fresh)
     try:
         done = ck.done() if ck.status == "resumed" else set()
@@ -476,6 +477,16 @@ def sweep_store(system: str, x, T, volume=9e-9, substrate="polycarbonate", *, ba
         ck.close()
         raise
     return ck
+
+
+def _check_inputs(system, xs, Ts, Vs, subs, o) -> None:
+    """Build the scene of one point per substrate (at the first x, T, volume), so that an
+    unknown system, substrate, basis or model is an InputError before the store is created."""
+    from ..scenes import scene_from_mixture
+
+    for sub in subs:
+        scene_from_mixture(system, float(xs[0]), float(Ts[0]), sub, float(Vs[0]), basis=o["basis"],
+                           model=o["model"], eos=o["eos"])
 
 
 def _point_key(p: dict, opts: dict) -> str:

@@ -1,4 +1,8 @@
-"""``mixwet deviations``: ideal-vs-measured diameters over a composition sweep, with figures."""
+"""``mixwet deviations``: ideal-vs-measured diameters over a composition sweep, with figures.
+
+Every solved drop goes, as it completes, to the checkpoint store
+``<out>/deviations.checkpoint.sqlite``; rerunning the same command solves only what is missing
+(``--fresh`` solves everything again). SIGTERM is handled like Ctrl-C."""
 
 from __future__ import annotations
 
@@ -53,6 +57,8 @@ def add_parser(subparsers):
     p.add_argument("--formats", default="png,svg", help="figure formats (default png,svg)")
     p.add_argument("--no-figures", action="store_true", help="write the table and summary only")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--fresh", action="store_true", help="ignore the checkpoint store "
+                   "<out>/deviations.checkpoint.sqlite and solve every drop again")
     p.set_defaults(func=run)
     return p
 
@@ -123,19 +129,28 @@ def run(args) -> int:
         from ..io.render import check_image_format
 
         formats = [check_image_format("--formats", f) for f in args.formats.split(",") if f.strip()]
+    import signal
     import warnings
 
     from ..errors import MixwetWarning
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", MixwetWarning)
-        run_ = run_deviations(
-            args.system, conc, T, args.substrate, volume, measured,
-            surface=args.surface, basis=args.basis, models=(args.ideal_model, args.model),
-            eos=args.eos, ideal_eos=args.ideal_eos, footprint=args.footprint,
-            method=args.method, tol=args.tol,
-            gravity=gravity, normalise=normalise, k=args.k, scheduler=args.scheduler,
-            workers=args.workers, progress=not args.quiet)
+    def terminate(signum, frame):  # SIGTERM like Ctrl-C: the checkpoint keeps the solved drops
+        raise KeyboardInterrupt
+
+    old_term = signal.signal(signal.SIGTERM, terminate)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", MixwetWarning)
+            run_ = run_deviations(
+                args.system, conc, T, args.substrate, volume, measured,
+                surface=args.surface, basis=args.basis, models=(args.ideal_model, args.model),
+                eos=args.eos, ideal_eos=args.ideal_eos, footprint=args.footprint,
+                method=args.method, tol=args.tol,
+                gravity=gravity, normalise=normalise, k=args.k, scheduler=args.scheduler,
+                workers=args.workers, progress=not args.quiet,
+                checkpoint=out / "deviations.checkpoint.sqlite", fresh=args.fresh)
+    finally:
+        signal.signal(signal.SIGTERM, old_term)
     seen = []
     for w in caught:  # one line per distinct warning, not a source listing per point
         msg = str(w.message).splitlines()[0]

@@ -217,3 +217,14 @@ def test_a_store_killed_while_being_created_is_started_again(tmp_path, whole):
     p = tmp_path / "s.sqlite"
     sqlite3.connect(p).execute("PRAGMA journal_mode=WAL").fetchall()
     same(sweep(*ARGS, checkpoint=p, **KW), whole)
+
+
+@pytest.mark.parametrize("bad", [dict(system="water-unobtainium"), dict(substrate=["ptfe", "cheese"]),
+                                 dict(model="nonsense")])
+def test_bad_input_creates_no_store(tmp_path, bad):
+    kw = dict(system="methanol-water", substrate="ptfe", **KW)
+    kw.update(bad)
+    with pytest.raises(InputError):
+        sweep(kw.pop("system"), [0.1, 0.2], 298.15, 1e-9, kw.pop("substrate"),
+              checkpoint=tmp_path / "s.sqlite", **kw)
+    assert list(tmp_path.iterdir()) == []
