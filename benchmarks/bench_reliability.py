@@ -153,6 +153,45 @@ def _orphans(session: int, wait: float = 3.0) -> int:
         time.sleep(0.2)
 
 
+# --- deviations -------------------------------------------------------------------------------
+
+def deviations_cli(out, extra=()) -> list[str]:
+    """``mixwet deviations`` over 26 compositions (52 axisymmetric drops, no measured data)."""
+    return [sys.executable, "-m", "mixwet", "deviations", "--system", "methanol-water", "--measured",
+            "none", "--concentrations", "0:100:4", "--no-figures", "--quiet", "--out", str(out), *extra]
+
+
+def deviations_reference(workdir) -> str:
+    ref = Path(tempfile.mkdtemp(dir=workdir))
+    r = subprocess.run(deviations_cli(ref), capture_output=True, text=True, env=_env(), timeout=600)
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr)
+    return (ref / "deviations.csv").read_text()
+
+
+def deviations_trial(signame: str, after: int, workdir, ref_text: str) -> dict:
+    """``mixwet deviations`` killed once its store holds ``after`` solved drops, then rerun: the
+    store must be whole, no table written by the killed run, and the resumed table identical."""
+    out = Path(tempfile.mkdtemp(dir=workdir))
+    store = out / "deviations.checkpoint.sqlite"
+    p = subprocess.Popen(deviations_cli(out), env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, start_new_session=True)
+    t_end = time.time() + 300
+    while p.poll() is None and _count_objects(store) < after and time.time() < t_end:
+        time.sleep(0.01)
+    finished_first = p.poll() is not None
+    if not finished_first:
+        os.kill(p.pid, SIGNALS[signame])
+    p.communicate(timeout=120)
+    integrity, n = store_state(store, table="objects")
+    written = (out / "deviations.csv").exists()
+    r = subprocess.run(deviations_cli(out), capture_output=True, text=True, env=_env(), timeout=600)
+    identical = r.returncode == 0 and (out / "deviations.csv").read_text() == ref_text
+    return dict(signal=signame, after=after, finished_before_signal=finished_first,
+                store_integrity=integrity, stored=n, table_after_kill=written, identical=identical,
+                ok=not finished_first and integrity == "ok" and n >= after and not written and identical)
+
+
 # --- Dask ------------------------------------------------------------------------------------
 
 DASK_ARGS = dict(system="methanol-water", x=[i / 59 for i in range(60)], T=[293.15, 298.15],
@@ -423,6 +462,10 @@ def run(out: Path, quick: bool, seed: int, keep_memory: bool = False) -> dict:
                                                 after_points=k))
                 print(json.dumps(trials[-1]), flush=True)
     res["kill_resume"] = trials
+    dref = deviations_reference(work)
+    res["deviations_kill_resume"] = [deviations_trial(sig, rng.randint(1, 40), work, dref)
+                                     for sig in SIGNALS for _ in range(1 if quick else 3)]
+    print(json.dumps(res["deviations_kill_resume"]), flush=True)
     import numpy as np
 
     from mixwet.analysis.sweep import sweep
@@ -479,6 +522,14 @@ def render(res: dict) -> str:
             L.append(f"| {sig} | {sched} | {len(t)} | {sum(x['ok'] for x in t)} | {len(early)} | "
                      f"{len(inside)} | {med} |")
     L += ["", f"All {len(kr)} trials: {sum(x['ok'] for x in kr)} passed."]
+    dk = res.get("deviations_kill_resume", [])
+    if dk:
+        L += ["", "**Deviation runs.** `mixwet deviations` (26 compositions, 52 drops, no measured data) "
+              "killed once its store held a random 1-40 solved drops ("
+              + ", ".join(f"{sig} {sum(1 for d in dk if d['signal'] == sig)}" for sig in SIGNALS)
+              + f" trials), then rerun: {sum(d['ok'] for d in dk)} of {len(dk)} with a whole store, "
+              "no table from the killed run and the resumed `deviations.csv` identical to an "
+              "uninterrupted run's."]
     wl = res["worker_loss"]
     sl = res["scheduler_loss"]
     given_up = [w for w in wl if w.get("allowed_failures") == 0]
@@ -544,6 +595,8 @@ if __name__ == "__main__":
     ap.add_argument("--traced", action="store_true")
     ap.add_argument("--render", action="store_true", help="only rewrite reliability.md from the json")
     ap.add_argument("--only-memory", action="store_true", help="redo the memory figures in the json")
+    ap.add_argument("--add-deviations", action="store_true", help="run the deviation trials and "
+                    "add them to the json")
     ap.add_argument("--keep-memory", action="store_true", help="everything but the memory figures, "
                     "which are kept from the json")
     a = ap.parse_args()
@@ -551,6 +604,15 @@ if __name__ == "__main__":
         res = json.loads((Path(a.out) / "reliability.json").read_text())
         res["memory"] = [memory(c, t) for c in MEMORY_CASES for t in (False, True)]
         res["ode_retained_KiB"] = ode_retained()
+        (Path(a.out) / "reliability.json").write_text(json.dumps(res, indent=1) + "\n")
+        (Path(a.out) / "reliability.md").write_text(render(res))
+    elif a.add_deviations:
+        res = json.loads((Path(a.out) / "reliability.json").read_text())
+        rng = random.Random(a.seed)
+        work = Path(tempfile.mkdtemp(prefix="mixwet-reliability-"))
+        dref = deviations_reference(work)
+        res["deviations_kill_resume"] = [deviations_trial(sig, rng.randint(1, 40), work, dref)
+                                         for sig in SIGNALS for _ in range(3)]
         (Path(a.out) / "reliability.json").write_text(json.dumps(res, indent=1) + "\n")
         (Path(a.out) / "reliability.md").write_text(render(res))
     elif a.render:

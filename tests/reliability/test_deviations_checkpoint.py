@@ -2,12 +2,7 @@
 killed with SIGKILL or SIGINT inside its solve) and resumed, they give the uninterrupted table
 exactly; other arguments start a fresh store and say so; --fresh solves everything again."""
 
-import os
 import random
-import signal
-import subprocess
-import sys
-import time
 
 import pandas as pd
 import pytest
@@ -74,30 +69,7 @@ def test_changed_arguments_and_fresh(tmp_path, monkeypatch):
     assert calls["n"] >= 50
 
 
-def _cli(out, extra=()):
-    return [sys.executable, "-m", "mixwet", "deviations", "--system", "methanol-water", "--measured",
-            "none", "--concentrations", "0:100:4", "--no-figures", "--quiet", "--out", str(out), *extra]
-
-
-@pytest.mark.parametrize("signame", ["SIGKILL", "SIGINT"])
+@pytest.mark.parametrize("signame", ["SIGKILL", "SIGINT", "SIGTERM"])
 def test_cli_killed_inside_the_solve_then_resumed(tmp_path, signame):
-    ref = tmp_path / "ref"
-    r = subprocess.run(_cli(ref), capture_output=True, text=True, env=B._env(), timeout=300)
-    assert r.returncode == 0, r.stderr
-    out = tmp_path / "run"
-    store = out / "deviations.checkpoint.sqlite"
-    p = subprocess.Popen(_cli(out), env=B._env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, start_new_session=True)
-    k = random.randint(1, 40)
-    t_end = time.time() + 120
-    while p.poll() is None and B._count_objects(store) < k and time.time() < t_end:
-        time.sleep(0.01)
-    assert p.poll() is None, "the run ended before the signal: nothing was tested"
-    os.kill(p.pid, getattr(signal, signame))
-    p.communicate(timeout=120)
-    state, n = B.store_state(store, table="objects")
-    assert state == "ok" and n >= k, (state, n, k)
-    assert not (out / "deviations.csv").exists()
-    r = subprocess.run(_cli(out), capture_output=True, text=True, env=B._env(), timeout=300)
-    assert r.returncode == 0, r.stderr
-    assert (out / "deviations.csv").read_text() == (ref / "deviations.csv").read_text()
+    r = B.deviations_trial(signame, random.randint(1, 40), tmp_path, B.deviations_reference(tmp_path))
+    assert r["ok"], r
