@@ -436,11 +436,14 @@ class Checkpoint:
         self.close()
 
 
-# what a stored object may be rebuilt from: mixwet's own classes, numpy arrays and scalars, and
-# plain containers; anything else in a store (one not written by mixwet) is refused, not run
-_SAFE_MODULES = ("mixwet.", "numpy.", "numpy")
-_SAFE_BUILTINS = {"dict", "list", "tuple", "set", "frozenset", "complex", "float", "int", "str",
-                  "bytes", "bytearray", "bool", "slice", "range", "getattr"}
+# what a stored object may be rebuilt from: mixwet's own classes (never its functions), numpy
+# arrays, dtypes and scalars, and plain containers; anything else in a store (one not written
+# by mixwet) is refused, not called
+_SAFE = {("builtins", n) for n in ("dict", "list", "tuple", "set", "frozenset", "complex", "float",
+                                   "int", "str", "bytes", "bytearray", "bool", "slice", "range",
+                                   "object")}
+_SAFE |= {("copyreg", "_reconstructor"), ("collections", "OrderedDict")}
+_NUMPY = {"dtype", "ndarray", "scalar", "_frombuffer", "_reconstruct"}
 
 
 def _loads(blob: bytes):
@@ -449,15 +452,18 @@ def _loads(blob: bytes):
 
     class Restricted(pickle.Unpickler):
         def find_class(self, module, name):
-            if (module == "builtins" and name in _SAFE_BUILTINS) or module == "copyreg" \
-                    or module == "collections" and name == "OrderedDict" \
-                    or module.startswith(_SAFE_MODULES) and module.split(".")[0] in ("mixwet", "numpy"):
+            top = module.split(".")[0]
+            if (module, name) in _SAFE or (top == "numpy" and name in _NUMPY):
                 return super().find_class(module, name)
+            if top == "mixwet" or (top == "numpy" and name.endswith("DType")):
+                obj = super().find_class(module, name)
+                if isinstance(obj, type):
+                    return obj
             raise pickle.UnpicklingError(f"a checkpoint object may not hold {module}.{name}")
 
     try:
         return Restricted(io.BytesIO(blob)).load()
-    except (pickle.UnpicklingError, AttributeError, ImportError, EOFError, ValueError) as e:
+    except (pickle.UnpicklingError, AttributeError, ImportError, EOFError, ValueError, TypeError) as e:
         raise InputError("checkpoint", "an object in the store", "objects written by this "
                          f"version of mixwet ({e}); rerun with fresh=True (--fresh)") from None
 

@@ -228,3 +228,32 @@ def test_bad_input_creates_no_store(tmp_path, bad):
         sweep(kw.pop("system"), [0.1, 0.2], 298.15, 1e-9, kw.pop("substrate"),
               checkpoint=tmp_path / "s.sqlite", **kw)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_stored_objects_round_trip_and_foreign_code_is_refused(tmp_path):
+    import os
+
+    from mixwet import Scene, Striped, solve
+
+    ax = solve(Scene(1e-9, 0.07, 60.0, density=1000.0, gravity=9.8), method="axisym")
+    mesh = solve(Scene(1e-9, 0.07, 60.0, density=1000.0, gravity=9.8,
+                       substrate=Striped(period=3e-4, width=1e-4, contact_angle=50.0)),
+                 method="mesh", tol=1e-2)
+
+    class Evil:
+        def __reduce__(self):
+            return (os.system, ("echo should-not-run",))
+
+    with Checkpoint.open(tmp_path / "o.sqlite", "test", {}) as ck:
+        ck.put_object("ax", ax)
+        ck.put_object("mesh", mesh)
+        ck.put_object("arr", {"a": np.arange(3.0), "t": (1, "x")})
+        got = ck.get_objects(["ax", "mesh", "arr", "absent"])
+        assert set(got) == {"ax", "mesh", "arr"}
+        assert got["ax"].base_diameter == ax.base_diameter and got["ax"].tier == ax.tier
+        for a, b in zip(got["mesh"].mesh, mesh.mesh, strict=True):  # vertices and faces, bit for bit
+            np.testing.assert_array_equal(a, b)
+        assert got["arr"]["t"] == (1, "x") and got["arr"]["a"].tolist() == [0.0, 1.0, 2.0]
+        ck.put_object("evil", Evil())
+        with pytest.raises(InputError, match="may not hold posix.system"):
+            ck.get_objects(["evil"])
