@@ -21,9 +21,13 @@ from dataclasses import asdict, dataclass
 
 from .._validate import in_range
 from ..errors import ConvergenceError, InputError
+from .inverse_patterned import PatternedFootprintResult
 from .scene import STANDARD_GRAVITY, Scene
 
-__all__ = ["contact_angle_from_footprint", "FootprintResult", "THETA_RANGE"]
+__all__ = ["contact_angle_from_footprint", "FootprintResult", "PatternedFootprintResult",
+           "THETA_RANGE"]
+
+
 
 THETA_RANGE = (0.5, 179.5)  # [deg], validated range of the axisymmetric tier
 
@@ -78,7 +82,9 @@ class FootprintResult:
 
 def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, contact_area=None,
                                  density=0.0, gravity=STANDARD_GRAVITY, gamma_sv=None,
-                                 tol=1e-10) -> FootprintResult:
+                                 tol=None, substrate=None, diameter_parallel=None,
+                                 diameter_perpendicular=None, uncertainty_parallel=None,
+                                 uncertainty_perpendicular=None, uncertainty_area=None):
     """Equilibrium contact angle of a sessile drop from its base diameter or contact area.
 
     Parameters
@@ -98,12 +104,26 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
         Gravitational acceleration [m/s^2], >= 0.
     gamma_sv : float, optional
         Solid-vapour tension of the substrate [N/m]; gives gamma_sl by Young's equation.
-    tol : float
-        Relative tolerance of the angle [-] (with gravity), 1e-11 <= tol < 1.
+    tol : float, optional
+        Flat substrate: relative tolerance of the angle [-] (with gravity),
+        1e-11 <= tol < 1, default 1e-10. Striped or grooved: that of the forward mesh solves,
+        default 1e-3 (see :func:`.inverse_patterned.patterned_angle_from_footprint`).
+    substrate : Flat, Striped or Grooved, optional
+        The substrate geometry (default flat; a catalogue substrate from
+        :func:`mixwet.load_substrate` gives its ``geometry``). One that breaks axial symmetry
+        takes the footprint as ``diameter_parallel`` / ``diameter_perpendicular`` or
+        ``contact_area``, not ``diameter``.
+    diameter_parallel, diameter_perpendicular : float, optional
+        Striped or grooved substrate: measured footprint extents along and across the
+        pattern [m] (either or both).
+    uncertainty_parallel, uncertainty_perpendicular, uncertainty_area : float, optional
+        Striped or grooved substrate: standard uncertainties of the measured diameters [m]
+        and area [m^2]; they weight the fit and give ``contact_angle_uncertainty``.
 
     Returns
     -------
-    FootprintResult
+    FootprintResult or PatternedFootprintResult
+        The latter on a striped or grooved substrate.
 
     Raises
     ------
@@ -117,6 +137,32 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
     >>> round(r.contact_angle, 8), r.tier   # cap of V = 1 with a = 0.9974575453 has theta = 60
     (60.0, 'cap')
     """
+    patterned = {"diameter_parallel": diameter_parallel,
+                 "diameter_perpendicular": diameter_perpendicular,
+                 "uncertainty_parallel": uncertainty_parallel,
+                 "uncertainty_perpendicular": uncertainty_perpendicular,
+                 "uncertainty_area": uncertainty_area}
+    if substrate is not None and hasattr(substrate, "geometry"):   # a catalogue Substrate
+        substrate = substrate.geometry
+    if substrate is not None and not getattr(substrate, "axisymmetric", True):
+        if diameter is not None:
+            raise InputError("diameter", diameter, "diameter_parallel= and/or "
+                             "diameter_perpendicular= (or contact_area=) on a substrate that "
+                             f"breaks axial symmetry ({substrate.name}): the drop is elongated "
+                             "along the pattern, so one diameter does not say which extent it is")
+        from .inverse_patterned import patterned_angle_from_footprint
+
+        return patterned_angle_from_footprint(
+            volume=volume, surface_tension=surface_tension, substrate=substrate,
+            contact_area=contact_area, density=density, gravity=gravity, gamma_sv=gamma_sv,
+            tol=tol, **patterned)
+    given = [k for k, v in patterned.items() if v is not None]
+    if given:
+        raise InputError(given[0], patterned[given[0]], "None on an axially symmetric substrate "
+                         "(use diameter=; parallel and perpendicular diameters need a striped "
+                         "or grooved substrate)")
+    if tol is None:
+        tol = 1e-10
     t0 = time.perf_counter()
     V = float(in_range("volume", volume, 0, None, lo_open=True, unit="m^3"))
     gamma = float(in_range("surface_tension", surface_tension, 0, None, lo_open=True, unit="N/m"))
