@@ -73,6 +73,7 @@ __all__ = ["patterned_angle_from_footprint", "PatternedFootprintResult", "THETA_
 THETA_RANGE_PATTERNED = (5.0, 120.0)  # [deg]
 PROBE_STEP = 3.0                      # [deg], first slope probe
 _WICK_MARGIN = 1.0                    # [deg] above the wicking bound acos(1/r)
+_END_RESOLUTION = 1.0                 # [deg] to which a range end the mesh cannot reach is found
 # relative change of D_par per relative change of D_perp when the line across the pattern
 # moves by a period at fixed theta_Y: measured -0.35 (explicit sinusoid, pitch 250 um, depth
 # 12.5 um, 9 uL, theta_Y 59.02 / 59.04 deg: D_perp 4.077 -> 4.488 mm, D_par 4.444 -> 4.300
@@ -331,8 +332,12 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     q = _period(sub)
     cache: dict[float, _Sample] = {}
 
+    bad: dict[float, ConvergenceError] = {}    # angles whose forward solve failed
+
     def F(theta):
         theta = float(theta)
+        if theta in bad:
+            raise bad[theta]
         if theta not in cache:
             scene = Scene(V, gamma, theta, density=rho, gravity=g, substrate=sub)
             with warnings.catch_warnings(record=True) as caught:
@@ -340,10 +345,11 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
                 try:
                     r = solve(scene, tol=ftol)
                 except ConvergenceError as e:
-                    raise ConvergenceError(f"patterned inverse: the forward mesh solve at "
-                                           f"theta_Y = {theta:.6g} deg failed ({e})",
-                                           len(cache), e.residual,
-                                           {"theta_deg": theta, "samples": _rows(cache)}) from e
+                    bad[theta] = ConvergenceError(
+                        f"patterned inverse: the forward mesh solve at theta_Y = {theta:.6g} "
+                        f"deg failed ({e})", len(cache), e.residual,
+                        {"theta_deg": theta, "samples": _rows(cache)})
+                    raise bad[theta] from e
             if r.spreads or not r.converged:
                 raise ConvergenceError(f"patterned inverse: the forward solve at theta_Y = "
                                        f"{theta:.6g} deg {'spreads' if r.spreads else 'did not converge'}",
@@ -357,8 +363,26 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     # 1. start from the flat material's reading of the area-equivalent diameter
     th = _start(meas, sub, V, gamma, rho, g, lo, hi)
     # 2. slopes over a span where some given observable moves by more than its resolution
+    failed = []            # angles the mesh tier could not solve
+    mid = 0.5 * (lo + hi)
+    for _ in range(4):     # a start the mesh cannot solve moves halfway to mid-range
+        try:
+            a = F(th)
+            break
+        except ConvergenceError:
+            failed.append(th)
+            lo, hi = (th, hi) if th < mid else (lo, th)
+            th = 0.5 * (th + mid)
+    else:
+        raise ConvergenceError("patterned inverse: no forward solve at the start angles "
+                               f"{', '.join(f'{t:.4g}' for t in failed)} deg", len(failed),
+                               float("nan"), {"samples": _rows(cache)})
     step = PROBE_STEP if th + PROBE_STEP <= hi else -PROBE_STEP
-    a, b = F(th), F(th + step)
+    try:
+        b = F(th + step)
+    except ConvergenceError:
+        failed.append(th + step)
+        b = F(th - step)
     if a.regime != b.regime:        # the probe pair straddles a regime change: other side
         b = F(th - step)
     for _ in range(3):
@@ -369,7 +393,11 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         nxt = min(max(a.theta + 4 * (b.theta - a.theta), lo), hi)
         if nxt == b.theta:
             break
-        b = F(nxt)
+        try:
+            b = F(nxt)
+        except ConvergenceError:
+            failed.append(nxt)
+            break
     slopes = {k: (b.values[k] - a.values[k]) / (b.theta - a.theta) for k in meas}
     if all(s == 0.0 for s in slopes.values()):
         raise ConvergenceError("patterned inverse: the footprint does not change with theta_Y "
@@ -385,7 +413,7 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     pts = sorted([(a.theta, c(a.theta)), (b.theta, c(b.theta))])
     _check_step(F, pts[0][0], pts[1][0], w, slopes, cache, meas)
     last_step = abs(pts[1][0] - pts[0][0])
-    for _ in range(12):
+    for _ in range(16):
         if pts[0][1] <= 0.0 <= pts[-1][1]:
             break
         down = pts[0][1] > 0.0            # every c > 0: the root lies below the solved points
@@ -396,13 +424,21 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         d = min(max(want, 1.0), 4.0 * last_step)
         tn = min(max(edge_t - d if down else edge_t + d, lo), hi)
         if tn == edge_t:                  # at the end of the range without a sign change
-            _unreachable(F, meas, lo, hi, sub, V)
+            _unreachable(F, meas, lo, hi, sub, V, pts, failed)
+        try:
+            cn = c(tn)
+        except ConvergenceError:
+            # the mesh tier cannot solve there (e.g. explicit grooves at high angles): search
+            # on within the midpoint, to _END_RESOLUTION of the failed angle
+            failed.append(tn)
+            mid = edge_t if abs(tn - edge_t) <= _END_RESOLUTION else 0.5 * (tn + edge_t)
+            lo, hi = (mid, hi) if down else (lo, mid)
+            continue
         last_step = abs(tn - edge_t)
-        cn = c(tn)
         _check_step(F, min(tn, edge_t), max(tn, edge_t), w, slopes, cache, meas)
         pts = sorted(pts + [(tn, cn)])
     else:
-        raise ConvergenceError("patterned inverse: no bracket of the root in 12 steps",
+        raise ConvergenceError("patterned inverse: no bracket of the root in 16 steps",
                                len(cache), float("nan"), {"samples": _rows(cache)})
     bracket = next((p0[0], p1[0]) for p0, p1 in zip(pts, pts[1:], strict=False)
                    if p0[1] <= 0.0 <= p1[1])
@@ -533,19 +569,37 @@ def _range_text(s, meas):
     return ", ".join(f"{k} = {s.values[k]:.6g}" for k in meas)
 
 
-def _unreachable(F, meas, lo, hi, sub, V):
-    a, b = F(lo), F(hi)
+def _unreachable(F, meas, lo, hi, sub, V, pts, failed=()):
+    """InputError naming the footprints reached at the two ends of the searched range. An
+    end the mesh tier cannot solve is approached by halving (to _END_RESOLUTION)."""
+    solved = sorted(t for t, _ in pts)
+
+    def end(target, inner):
+        t = target
+        while True:
+            try:
+                return F(t), None
+            except ConvergenceError:
+                if abs(t - inner) <= _END_RESOLUTION:
+                    return F(inner), t
+                t = 0.5 * (t + inner)
+
+    (a, fa), (b, fb) = end(lo, solved[0]), end(hi, solved[-1])
     k = next(iter(meas))
     ranges = "; ".join(
         f"{kk} between {min(a.values[kk], b.values[kk]):.6g} and "
         f"{max(a.values[kk], b.values[kk]):.6g} [{_UNIT[kk]}]" for kk in meas)
-    wick = ""
+    notes = []
+    for t in (fa, fb, *failed):
+        if t is not None:
+            notes.append(f"the mesh tier could not solve theta_Y = {t:.4g} deg")
     if isinstance(sub, Grooved):
-        wick = (f"; below theta_Y = {lo:.4g} deg the grooves approach wicking "
-                f"(r cos theta_Y >= 1 at {lo - _WICK_MARGIN:.4g} deg, r = {sub.roughness:.4g})")
+        notes.append(f"below theta_Y = {theta_domain(sub)[0]:.4g} deg the grooves approach "
+                     f"wicking (r cos theta_Y >= 1 below {theta_domain(sub)[0] - _WICK_MARGIN:.4g}"
+                     f" deg, r = {sub.roughness:.4g})")
     raise InputError(k, meas[k], f"{ranges} (a {V:.3g} m^3 drop on this substrate at "
-                     f"theta_Y = {lo:.4g} deg: {_range_text(a, meas)}; at {hi:.4g} deg: "
-                     f"{_range_text(b, meas)}{wick})")
+                     f"theta_Y = {a.theta:.4g} deg: {_range_text(a, meas)}; at {b.theta:.4g} deg: "
+                     f"{_range_text(b, meas)}" + "".join(f"; {n}" for n in notes) + ")")
 
 
 def _gap_message(below, above, meas):

@@ -1,0 +1,134 @@
+"""Footprint inverse on grooved and striped substrates: round trips through the mesh tier,
+impossible footprints, input checks.
+
+Every reference angle is the Young angle a forward ``mixwet.solve`` was given: the inverse
+must return it within its own combined error estimate. Grooved mesh solves cost seconds each
+(2-core machine shared), so the fast set runs one round trip; the rest is marked slow.
+"""
+
+import math
+import warnings
+
+import pytest
+
+from mixwet import Scene, load_substrate, solve
+from mixwet.errors import InputError, MixwetWarning
+from mixwet.wetting.inverse import PatternedFootprintResult, contact_angle_from_footprint
+from mixwet.wetting.inverse_patterned import theta_domain
+from mixwet.wetting.substrate import Grooved, Striped
+
+# the seed's drop: 9 uL, ethanol-like liquid (gamma 0.0219 N/m, rho 785 kg/m^3)
+V, GAMMA, RHO = 9e-9, 0.0219, 785.0
+CD = load_substrate("grooved-polycarbonate").geometry   # rectangular, pitch 1.6 um: effective model
+# sinusoid with ~18 grooves under the drop: the explicit groove model (about 1 s per solve)
+SINE = Grooved(pitch=250e-6, depth=12.5e-6)
+
+
+def _forward(theta, sub):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MixwetWarning)   # as-deposited width warning
+        return solve(Scene(V, GAMMA, theta, density=RHO, substrate=sub))
+
+
+def _inverse(sub, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MixwetWarning)
+        return contact_angle_from_footprint(volume=V, surface_tension=GAMMA, density=RHO,
+                                            substrate=sub, **kw)
+
+
+def _round_trip(theta, sub):
+    f = _forward(theta, sub)
+    r = _inverse(sub, diameter_parallel=f.base_diameter_parallel,
+                 diameter_perpendicular=f.base_diameter_perpendicular)
+    assert isinstance(r, PatternedFootprintResult) and r.tier == "mesh" and r.converged
+    assert 0 < r.contact_angle_error < 10.0
+    # the combined estimate (forward error and width quantisation through the
+    # sensitivities, plus the root's bracket) covers the true error
+    assert abs(r.contact_angle - theta) <= r.contact_angle_error
+    # a self-consistent footprint: the fit reproduces both diameters within resolution
+    assert r.misfit_dof == 1 and r.misfit < 1.0
+    assert r.fitted["diameter_parallel"] == pytest.approx(f.base_diameter_parallel, rel=2e-2)
+    assert math.isfinite(r.dtheta_ddiameter_parallel) and r.dtheta_ddiameter_parallel < 0
+    assert r.iterations <= 14
+    return r
+
+
+def test_round_trip_sinusoid_60():
+    r = _round_trip(60.0, SINE)
+    assert r.regime == "explicit, wenzel"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("theta", [40.0, 50.0, 70.0, 80.0])
+def test_round_trip_sinusoid(theta):
+    _round_trip(theta, SINE)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("theta", [40.0, 60.0, 80.0])
+def test_round_trip_grooved_polycarbonate(theta):
+    r = _round_trip(theta, CD)
+    assert r.regime.startswith("effective")
+    # the CD's pitch is 1/1000 of the drop: the answer is sharp
+    assert r.contact_angle_error < 0.5
+
+
+@pytest.mark.slow
+def test_round_trip_striped_one_diameter():
+    sub = Striped(period=400e-6, width=100e-6, contact_angle=100.0)
+    f = _forward(50.0, sub)
+    r = _inverse(sub, diameter_parallel=f.base_diameter_parallel)
+    assert r.regime == "striped" and r.misfit_dof == 0
+    assert abs(r.contact_angle - 50.0) <= r.contact_angle_error
+
+
+@pytest.mark.slow
+def test_impossible_footprint_names_the_range():
+    # a footprint far smaller than any drop with theta_Y <= 120 deg has (a 9 uL drop at
+    # 120 deg is ~3 mm wide)
+    with pytest.raises(InputError) as e:
+        _inverse(SINE, diameter_parallel=0.5e-3)
+    msg = str(e.value)
+    assert e.value.parameter == "diameter_parallel" and "diameter_parallel between" in msg
+    # the lower end of the searched range sits 1 deg above wicking (r cos theta_Y = 1)
+    assert f"theta_Y = {theta_domain(SINE)[0]:.4g} deg" in msg and "wicking" in msg
+
+
+def test_plain_diameter_refused_on_grooves():
+    with pytest.raises(InputError, match="diameter_parallel= and/or diameter_perpendicular="):
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, density=RHO,
+                                     diameter=5.2e-3, substrate=CD)
+
+
+def test_catalogue_substrate_object_is_accepted():
+    # the Substrate of load_substrate carries its geometry; still refuses a plain diameter
+    with pytest.raises(InputError, match="breaks axial symmetry"):
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, diameter=5.2e-3,
+                                     substrate=load_substrate("grooved-polycarbonate"))
+
+
+@pytest.mark.parametrize("kw, name", [
+    ({}, "diameter_parallel"),
+    ({"diameter_parallel": -1e-3}, "diameter_parallel"),
+    ({"uncertainty_parallel": 1e-5, "diameter_perpendicular": 2e-3}, "uncertainty_parallel"),
+    ({"diameter_parallel": 5e-3, "tol": 0.5}, "tol"),
+])
+def test_bad_input(kw, name):
+    with pytest.raises(InputError) as e:
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=SINE, **kw)
+    assert e.value.parameter == name
+
+
+def test_parallel_diameter_refused_on_flat():
+    with pytest.raises(InputError) as e:
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, diameter_parallel=5e-3)
+    assert e.value.parameter == "diameter_parallel"
+
+
+def test_theta_domain_starts_above_wicking():
+    # r = 1 + 2 depth / pitch = 1.25 for the CD: r cos(theta) = 1 at acos(0.8) = 36.87 deg
+    lo, hi = theta_domain(CD)
+    assert lo == pytest.approx(math.degrees(math.acos(0.8)) + 1.0, rel=1e-12)
+    assert hi == 120.0
+    assert theta_domain(Striped(period=1e-4, width=2e-5, contact_angle=90.0)) == (5.0, 120.0)
