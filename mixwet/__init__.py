@@ -49,6 +49,7 @@ _API = {
     "export_mesh": "mixwet.io.meshexport",
     "render_drop": "mixwet.io.render",
     "FootprintResult": "mixwet.wetting.inverse",
+    "PatternedFootprintResult": "mixwet.wetting.inverse",
     "cap_geometry": "mixwet.wetting.cap",
     "solve_cap": "mixwet.wetting.cap",
     "solve_axisym": "mixwet.wetting.axisym",

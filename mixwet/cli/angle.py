@@ -144,8 +144,11 @@ def _patterned_table(r, substrate):
         rows.append((f"  angle from {k.replace('diameter_', 'D ')}", f"{v:.6g}", "deg"))
     if r.misfit_dof:
         rows.append(("misfit chi^2", f"{r.misfit:.3g} ({r.misfit_dof} dof)", ""))
+    if r.at_jump:
+        rows.append(("note", "the answer sits where the model's footprint jumps (contact-line "
+                     "state switch)", ""))
     rows += [("substrate", substrate, ""), ("regime", r.regime, ""), ("tier", r.tier, ""),
              ("forward solves", str(r.iterations), ""), ("converged", str(r.converged), ""),
              ("solve time", f"{r.wall_time:.4g}", "s")]
     for label, v, unit in rows:
-        print(f"{label:<22} {v} {unit}".rstrip())
+        print(f"{label:<28} {v} {unit}".rstrip())

@@ -121,6 +121,11 @@ class PatternedFootprintResult:
         chi^2 of the fit (0 with one observable) [-].
     misfit_dof : int
         Degrees of freedom of ``misfit`` (observables given - 1).
+    at_jump : bool
+        True if the final bracket straddles a jump of the forward footprint larger than its
+        resolution (the model switches contact-line state there, e.g. between pinned
+        positions on explicit grooves): the answer is the switching angle, and another
+        state's branch may reach the measurement within ``contact_angle_error``.
     regime : str
         Model branch at the answer, e.g. ``"effective, Gibbs limit"``,
         ``"explicit, wenzel"``, ``"striped"``.
@@ -154,6 +159,7 @@ class PatternedFootprintResult:
     angle_from: dict
     misfit: float
     misfit_dof: int
+    at_jump: bool
     regime: str
     tier: str
     converged: bool
@@ -178,7 +184,8 @@ class PatternedFootprintResult:
             out[f"fitted_{k}_{'m2' if k == 'contact_area' else 'm'}"] = v
         for k, v in self.angle_from.items():
             out[f"angle_from_{k}_deg"] = v
-        out.update({"misfit": self.misfit, "misfit_dof": self.misfit_dof, "regime": self.regime,
+        out.update({"misfit": self.misfit, "misfit_dof": self.misfit_dof,
+                    "at_jump": self.at_jump, "regime": self.regime,
                     "tier": self.tier, "converged": self.converged,
                     "iterations": self.iterations, "forward_tol": self.forward_tol,
                     "solve_seconds": self.wall_time})
@@ -245,7 +252,8 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
                                    diameter_perpendicular=None, contact_area=None,
                                    uncertainty_parallel=None, uncertainty_perpendicular=None,
                                    uncertainty_area=None, density=0.0, gravity=STANDARD_GRAVITY,
-                                   gamma_sv=None, tol=None) -> PatternedFootprintResult:
+                                   gamma_sv=None, tol=None,
+                                   theta_start=None) -> PatternedFootprintResult:
     """Young angle (and gamma_sl) of a striped or grooved substrate from a drop's footprint.
 
     Parameters
@@ -272,6 +280,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     tol : float, optional
         Relative tolerance of the forward mesh solves [-], 1e-5 <= tol <= 1e-2; default the
         mesh tier's (:data:`mixwet.wetting.solve.MESH_DEFAULT_TOL`, 1e-3).
+    theta_start : float, optional
+        Start angle [deg] instead of the flat reading, e.g. the answer at a neighbouring
+        composition of a grid (saves bracketing solves; the answer does not depend on it
+        where the fit has one solution).
 
     Returns
     -------
@@ -361,7 +373,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         return s.sigma[k] ** 2 + unc.get(k, 0.0) ** 2
 
     # 1. start from the flat material's reading of the area-equivalent diameter
-    th = _start(meas, sub, V, gamma, rho, g, lo, hi)
+    if theta_start is None:
+        th = _start(meas, sub, V, gamma, rho, g, lo, hi)
+    else:
+        th = float(in_range("theta_start", theta_start, lo, hi, unit="deg"))
     # 2. slopes over a span where some given observable moves by more than its resolution
     failed = []            # angles the mesh tier could not solve
     mid = 0.5 * (lo + hi)
@@ -486,6 +501,12 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     tw = 0.0 if above.theta == below.theta else (theta - below.theta) / (above.theta - below.theta)
     fitted = {k: below.values[k] + tw * (above.values[k] - below.values[k]) for k in OBSERVABLES}
     sigma_model = {k: max(below.sigma[k], above.sigma[k]) for k in meas}
+    # a jump: a change across the final bracket beyond the forward error and the trend
+    span = above.theta - below.theta
+    jump = above is not below and any(
+        abs(above.values[k] - below.values[k])
+        > 2 * (below.err * below.values[k] + above.err * above.values[k])
+        + (2 * span / abs(dth[k]) if math.isfinite(dth[k]) else 0.0) for k in OBSERVABLES)
     # d(theta)/dO_i of the fitted estimator (weights w, slopes s): w_i s_i / sum_j w_j s_j^2
     norm = sum(w[k] * slopes[k] ** 2 for k in meas)
     gain = {k: w[k] * slopes[k] / norm for k in meas}
@@ -512,7 +533,7 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         diameter_parallel=meas.get("diameter_parallel"),
         diameter_perpendicular=meas.get("diameter_perpendicular"),
         contact_area=meas.get("contact_area"), fitted=fitted, angle_from=angle_from,
-        misfit=float(chi2), misfit_dof=len(meas) - 1, regime=regime, tier="mesh",
+        misfit=float(chi2), misfit_dof=len(meas) - 1, at_jump=jump, regime=regime, tier="mesh",
         converged=True, iterations=len(cache), forward_tol=ftol,
         wall_time=time.perf_counter() - t0, samples=_rows(cache))
 
@@ -541,27 +562,32 @@ def _check_step(F, t_lo, t_hi, w, slopes, cache, meas):
 
 def _start(meas, sub, V, gamma, rho, g, lo, hi):
     """Start angle [deg]: the flat reading of the area-equivalent diameter, through Wenzel
-    (grooves) or Cassie (stripes)."""
+    (grooves) or Cassie (stripes); with both diameters the mean of that and the reading of
+    D_par (a drop elongated along the pattern reads too steep from its area, too flat from
+    its length: on the CD's grooves at theta_Y = 60 deg, 82 and 42 deg)."""
     from .inverse import contact_angle_from_footprint
 
+    def reading(D):
+        try:
+            th_a = contact_angle_from_footprint(volume=V, surface_tension=gamma, diameter=D,
+                                                density=rho, gravity=g, tol=1e-6).contact_angle
+        except InputError:
+            th_a = 0.5 * (lo + hi)
+        ca = math.cos(math.radians(th_a))
+        if isinstance(sub, Grooved):
+            cy = ca / sub.roughness
+        else:
+            f = sub.stripe_fraction
+            cy = (ca - f * math.cos(math.radians(sub.contact_angle))) / (1.0 - f)
+        return math.degrees(math.acos(min(max(cy, -1.0), 1.0)))
+
     if "contact_area" in meas:
-        D = 2.0 * math.sqrt(meas["contact_area"] / math.pi)
+        th = reading(2.0 * math.sqrt(meas["contact_area"] / math.pi))
     elif len(meas) == 2:
-        D = math.sqrt(meas["diameter_parallel"] * meas["diameter_perpendicular"])
+        th = 0.5 * (reading(math.sqrt(meas["diameter_parallel"] * meas["diameter_perpendicular"]))
+                    + reading(meas["diameter_parallel"]))
     else:
-        D = next(iter(meas.values()))
-    try:
-        th_a = contact_angle_from_footprint(volume=V, surface_tension=gamma, diameter=D,
-                                            density=rho, gravity=g, tol=1e-6).contact_angle
-    except InputError:
-        th_a = 0.5 * (lo + hi)
-    ca = math.cos(math.radians(th_a))
-    if isinstance(sub, Grooved):
-        cy = ca / sub.roughness
-    else:
-        f = sub.stripe_fraction
-        cy = (ca - f * math.cos(math.radians(sub.contact_angle))) / (1.0 - f)
-    th = math.degrees(math.acos(min(max(cy, -1.0), 1.0)))
+        th = reading(next(iter(meas.values())))
     return min(max(th, lo + 1.0), hi - 1.0)
 
 
@@ -647,8 +673,18 @@ def _local_slope(cache, theta, k, regime, widest=False):
     return None
 
 
-def _brent(c, bracket, xtol, cache):
+def _brent(c0, bracket, xtol, cache):
+    """Brent's method on c over the bracket; a forward solve that fails is replaced by one
+    half an xtol to either side (the root's precision is xtol anyway)."""
     from scipy.optimize import brentq
+
+    def c(theta):
+        for t in (theta, theta + 0.5 * xtol, theta - 0.5 * xtol):
+            try:
+                return c0(t)
+            except ConvergenceError as e:
+                err = e
+        raise err
 
     if c(bracket[0]) == 0.0:
         return bracket[0]

@@ -120,3 +120,45 @@ def test_explicit_numbers_with_grooved_substrate_go_to_mesh(monkeypatch, capsys)
                            "--contact-angle", "30", "--substrate", "grooved-polycarbonate",
                            "--format", "json"])
     assert rc == 0 and d["tier"] == "mesh" and not seen[0].axisymmetric
+
+
+# mixwet angle on grooved substrates: never the flat answer
+_SEED = ["--volume", "9uL", "--surface-tension", "0.0219", "--density", "785"]
+
+
+@pytest.mark.parametrize("argv,needle", [
+    # the command: it answered 38.75 deg, tier axisym (the grooves ignored)
+    (["angle", "--diameter", "5.2mm", *_SEED, "--substrate", "grooved-polycarbonate"],
+     "--diameter-parallel and/or --diameter-perpendicular"),
+    (["angle", "--diameter", "5.2mm", *_SEED, "--substrate", "grooved-polycarbonate",
+      "--format", "json"], "--diameter ="),
+    (["angle", *_SEED, "--substrate", "grooved-polycarbonate"], "--diameter-parallel"),
+    (["angle", "--diameter-parallel", "5.2mm", *_SEED], "grooved or striped --substrate"),
+    (["angle", "--diameter-perpendicular", "5.2mm", *_SEED, "--substrate", "polycarbonate"],
+     "--diameter-perpendicular"),
+])
+def test_angle_grooved_refusals_one_line_exit_2(argv, needle, capsys):
+    rc = main(argv)
+    cap = capsys.readouterr()
+    assert rc == 2 and cap.out == ""          # no answer at all, flat or otherwise
+    assert cap.err.count("\n") == 1 and needle in cap.err and "Traceback" not in cap.err
+
+
+@pytest.mark.slow
+def test_angle_grooved_round_trip_json(capsys):
+    # an explicit sinusoidal groove (pitch 250 um, depth 12.5 um: ~18 grooves under the drop)
+    # through the catalogue's override syntax; the reference is the forward solve at 60 deg
+    import warnings
+
+    from mixwet import load_substrate, solve
+
+    spec = "dvd-polycarbonate:pitch=250um,depth=12.5um"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        f = solve(Scene(9e-9, 0.0219, 60.0, density=785.0,
+                        substrate=load_substrate(spec).geometry))
+    rc, d = _json(capsys, ["angle", "--diameter-parallel", repr(f.base_diameter_parallel),
+                           "--diameter-perpendicular", repr(f.base_diameter_perpendicular),
+                           *_SEED, "--substrate", spec, "--format", "json"])
+    assert rc == 0 and d["tier"] == "mesh" and d["regime"] == "explicit, wenzel"
+    assert abs(d["contact_angle_deg"] - 60.0) <= d["contact_angle_error_deg"]

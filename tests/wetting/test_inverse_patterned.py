@@ -37,10 +37,10 @@ def _inverse(sub, **kw):
                                             substrate=sub, **kw)
 
 
-def _round_trip(theta, sub):
+def _round_trip(theta, sub, **kw):
     f = _forward(theta, sub)
     r = _inverse(sub, diameter_parallel=f.base_diameter_parallel,
-                 diameter_perpendicular=f.base_diameter_perpendicular)
+                 diameter_perpendicular=f.base_diameter_perpendicular, gamma_sv=0.04, **kw)
     assert isinstance(r, PatternedFootprintResult) and r.tier == "mesh" and r.converged
     assert 0 < r.contact_angle_error < 10.0
     # the combined estimate (forward error and width quantisation through the
@@ -51,18 +51,31 @@ def _round_trip(theta, sub):
     assert r.fitted["diameter_parallel"] == pytest.approx(f.base_diameter_parallel, rel=2e-2)
     assert math.isfinite(r.dtheta_ddiameter_parallel) and r.dtheta_ddiameter_parallel < 0
     assert r.iterations <= 14
+    assert isinstance(r.at_jump, bool)
+    # Young's equation with the fitted angle
+    assert r.gamma_sl == pytest.approx(0.04 - GAMMA * math.cos(math.radians(r.contact_angle)),
+                                       rel=1e-12)
     return r
 
 
-def test_round_trip_sinusoid_60():
-    r = _round_trip(60.0, SINE)
+def test_round_trip_sinusoid_70():
+    r = _round_trip(70.0, SINE)
     assert r.regime == "explicit, wenzel"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("theta", [40.0, 50.0, 70.0, 80.0])
+@pytest.mark.parametrize("theta", [40.0, 50.0, 60.0, 80.0])
 def test_round_trip_sinusoid(theta):
     _round_trip(theta, SINE)
+
+
+@pytest.mark.slow
+def test_measurement_uncertainty_propagates():
+    # 50 um on each diameter: the propagated part is sum_i (dtheta/dD_i u_i)^2 under the root,
+    # at most the parallel diameter's own |dtheta/dD_par| * u (the fit only adds information)
+    r = _round_trip(50.0, SINE, uncertainty_parallel=50e-6, uncertainty_perpendicular=50e-6)
+    u = r.contact_angle_uncertainty
+    assert u is not None and 0 < u <= abs(r.dtheta_ddiameter_parallel) * 50e-6 * 1.5
 
 
 @pytest.mark.slow
