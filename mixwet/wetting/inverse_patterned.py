@@ -74,6 +74,7 @@ THETA_RANGE_PATTERNED = (5.0, 120.0)  # [deg]
 PROBE_STEP = 3.0                      # [deg], first slope probe
 _WICK_MARGIN = 1.0                    # [deg] above the wicking bound acos(1/r)
 _END_RESOLUTION = 1.0                 # [deg] to which a range end the mesh cannot reach is found
+_NEIGHBOUR = 0.5                      # [deg] offset of the substitute for a failed forward solve
 # relative change of D_par per relative change of D_perp when the line across the pattern
 # moves by a period at fixed theta_Y: measured -0.35 (explicit sinusoid, pitch 250 um, depth
 # 12.5 um, 9 uL, theta_Y 59.02 / 59.04 deg: D_perp 4.077 -> 4.488 mm, D_par 4.444 -> 4.300
@@ -380,26 +381,20 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     # 2. slopes over a span where some given observable moves by more than its resolution
     failed = []            # angles the mesh tier could not solve
     mid = 0.5 * (lo + hi)
-    for _ in range(4):     # a start the mesh cannot solve moves halfway to mid-range
-        try:
-            a = F(th)
+    for _ in range(3):     # a start the mesh cannot solve: a neighbour, else towards mid-range
+        got = _solve_near(F, th, lo, hi, failed)
+        if got is not None:
+            a, th = got, got.theta
             break
-        except ConvergenceError:
-            failed.append(th)
-            lo, hi = (th, hi) if th < mid else (lo, th)
-            th = 0.5 * (th + mid)
+        th = 0.5 * (th + mid)
     else:
         raise ConvergenceError("patterned inverse: no forward solve at the start angles "
                                f"{', '.join(f'{t:.4g}' for t in failed)} deg", len(failed),
                                float("nan"), {"samples": _rows(cache)})
     step = PROBE_STEP if th + PROBE_STEP <= hi else -PROBE_STEP
-    try:
-        b = F(th + step)
-    except ConvergenceError:
-        failed.append(th + step)
-        b = F(th - step)
+    b = _solve_near(F, th + step, lo, hi, failed) or F(th - step)
     if a.regime != b.regime:        # the probe pair straddles a regime change: other side
-        b = F(th - step)
+        b = _solve_near(F, th - step, lo, hi, failed, None) or b
     for _ in range(3):
         moved = [k for k in meas if abs(b.values[k] - a.values[k])
                  > 2 * max(a.sigma[k], b.sigma[k])]
@@ -408,11 +403,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         nxt = min(max(a.theta + 4 * (b.theta - a.theta), lo), hi)
         if nxt == b.theta:
             break
-        try:
-            b = F(nxt)
-        except ConvergenceError:
-            failed.append(nxt)
+        got = _solve_near(F, nxt, lo, hi, failed)
+        if got is None:
             break
+        b = got
     slopes = {k: (b.values[k] - a.values[k]) / (b.theta - a.theta) for k in meas}
     if all(s == 0.0 for s in slopes.values()):
         raise ConvergenceError("patterned inverse: the footprint does not change with theta_Y "
@@ -440,15 +434,16 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         tn = min(max(edge_t - d if down else edge_t + d, lo), hi)
         if tn == edge_t:                  # at the end of the range without a sign change
             _unreachable(F, meas, lo, hi, sub, V, pts, failed)
-        try:
-            cn = c(tn)
-        except ConvergenceError:
-            # the mesh tier cannot solve there (e.g. explicit grooves at high angles): search
-            # on within the midpoint, to _END_RESOLUTION of the failed angle
-            failed.append(tn)
+        # at an end of the range no neighbours: failed ends are costly and the search retreats
+        got = _solve_near(F, tn, lo, hi, failed, None if tn in (lo, hi) else _NEIGHBOUR)
+        if got is None:
+            # the mesh tier cannot solve there or near (e.g. explicit grooves at high
+            # angles): search on within the midpoint, to _END_RESOLUTION of the failed angle
             mid = edge_t if abs(tn - edge_t) <= _END_RESOLUTION else 0.5 * (tn + edge_t)
             lo, hi = (mid, hi) if down else (lo, mid)
             continue
+        tn = got.theta
+        cn = c(tn)
         last_step = abs(tn - edge_t)
         _check_step(F, min(tn, edge_t), max(tn, edge_t), w, slopes, cache, meas)
         pts = sorted(pts + [(tn, cn)])
@@ -538,6 +533,22 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         wall_time=time.perf_counter() - t0, samples=_rows(cache))
 
 
+def _solve_near(F, theta, lo, hi, failed, offset=_NEIGHBOUR):
+    """The forward solve at theta, or if the mesh tier fails there (isolated failures occur:
+    measured on the CD's grooves at 60.66 deg with 60.0 and 65.2 deg solved) at theta -+
+    ``offset`` deg inside [lo, hi] (offset None: theta only); None if all fail (the angles
+    go to ``failed``)."""
+    for t in (theta,) if offset is None else (theta, theta - offset, theta + offset):
+        if not lo <= t <= hi:
+            continue
+        try:
+            return F(t)
+        except ConvergenceError:
+            if t not in failed:
+                failed.append(t)
+    return None
+
+
 def _rows(cache):
     return tuple(s.row() for s in sorted(cache.values(), key=lambda s: s.theta))
 
@@ -616,9 +627,10 @@ def _unreachable(F, meas, lo, hi, sub, V, pts, failed=()):
         f"{kk} between {min(a.values[kk], b.values[kk]):.6g} and "
         f"{max(a.values[kk], b.values[kk]):.6g} [{_UNIT[kk]}]" for kk in meas)
     notes = []
-    for t in (fa, fb, *failed):
-        if t is not None:
-            notes.append(f"the mesh tier could not solve theta_Y = {t:.4g} deg")
+    bad = sorted({round(t, 4) for t in (fa, fb, *failed) if t is not None})
+    if bad:
+        notes.append("the mesh tier could not solve theta_Y = "
+                     + ", ".join(f"{t:.4g}" for t in bad) + " deg")
     if isinstance(sub, Grooved):
         notes.append(f"below theta_Y = {theta_domain(sub)[0]:.4g} deg the grooves approach "
                      f"wicking (r cos theta_Y >= 1 below {theta_domain(sub)[0] - _WICK_MARGIN:.4g}"
