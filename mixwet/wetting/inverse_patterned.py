@@ -26,12 +26,15 @@ Method (each forward solve is a mesh solve costing seconds, so few are used):
    given observables (with one observable, its root). c increases with theta wherever each
    O_i is monotone; it is bracketed by secant steps from the start (1.3x the predicted
    distance, at most 4x the last step) and solved by Brent's method
-   (:func:`scipy.optimize.brentq`) to ``xtol`` = a fifth of the angle error the forward
-   tolerance causes (at least 1e-4 deg).
-4. Checks: every given observable must be monotone in theta over the solved points of one
-   regime (model branch: explicit or effective grooves, pinning state), to within its
-   resolution, else ConvergenceError; a final bracket whose ends lie in different regimes
-   means the footprint falls in the gap a regime change leaves: InputError.
+   (:func:`scipy.optimize.brentq`) to ``xtol`` = a third of the angle error the forward
+   tolerance causes (at least 1e-4 deg). The slopes are then replaced by local secants at
+   the answer and the fit repeated (from the solved points) where they differ by > 30 %.
+4. Checks: c must rise with theta over the solved points of the answer's regime (model
+   branch: explicit or effective grooves, pinning state) to within the solves' resolution,
+   else ConvergenceError (the fit may have another solution); a final bracket whose ends lie
+   in different regimes means the footprint falls in the gap a regime change leaves:
+   InputError. A forward solve the mesh tier fails is replaced by one 0.5 deg away
+   (isolated failures occur); at the ends of the range the search retreats instead.
 
 Resolution sigma_i of an observable (its bound as the model computes it): the forward
 solve's error estimate times the value, plus for D_perp one period q of the pattern (the
@@ -118,6 +121,10 @@ class PatternedFootprintResult:
         (interpolated between the final bracket's solves), keys as the observables.
     angle_from : dict
         Per given observable: the angle it alone gives [deg], linearised about the fit.
+    gain : dict
+        Per given observable: d(contact_angle)/d(measured value) of the fit [deg/m],
+        [deg/m^2] (w_i s_i / sum_j w_j s_j^2), to move the answer to first order when a
+        measurement moves (propagation without new solves).
     misfit : float
         chi^2 of the fit (0 with one observable) [-].
     misfit_dof : int
@@ -158,6 +165,7 @@ class PatternedFootprintResult:
     contact_area: float | None
     fitted: dict
     angle_from: dict
+    gain: dict
     misfit: float
     misfit_dof: int
     at_jump: bool
@@ -185,6 +193,8 @@ class PatternedFootprintResult:
             out[f"fitted_{k}_{'m2' if k == 'contact_area' else 'm'}"] = v
         for k, v in self.angle_from.items():
             out[f"angle_from_{k}_deg"] = v
+        for k, v in self.gain.items():
+            out[f"gain_{k}_deg_per_{'m2' if k == 'contact_area' else 'm'}"] = v
         out.update({"misfit": self.misfit, "misfit_dof": self.misfit_dof,
                     "at_jump": self.at_jump, "regime": self.regime,
                     "tier": self.tier, "converged": self.converged,
@@ -528,6 +538,7 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         diameter_parallel=meas.get("diameter_parallel"),
         diameter_perpendicular=meas.get("diameter_perpendicular"),
         contact_area=meas.get("contact_area"), fitted=fitted, angle_from=angle_from,
+        gain={k: float(v) for k, v in gain.items()},
         misfit=float(chi2), misfit_dof=len(meas) - 1, at_jump=jump, regime=regime, tier="mesh",
         converged=True, iterations=len(cache), forward_tol=ftol,
         wall_time=time.perf_counter() - t0, samples=_rows(cache))

@@ -52,6 +52,9 @@ def _round_trip(theta, sub, **kw):
     assert math.isfinite(r.dtheta_ddiameter_parallel) and r.dtheta_ddiameter_parallel < 0
     assert r.iterations <= 14
     assert isinstance(r.at_jump, bool)
+    # the fit's gain on D_par, w s_par / sum_j w_j s_j^2, has the sign of dD_par/dtheta (< 0)
+    assert set(r.gain) == {"diameter_parallel", "diameter_perpendicular"}
+    assert r.gain["diameter_parallel"] < 0
     # Young's equation with the fitted angle
     assert r.gamma_sl == pytest.approx(0.04 - GAMMA * math.cos(math.radians(r.contact_angle)),
                                        rel=1e-12)
@@ -145,3 +148,12 @@ def test_theta_domain_starts_above_wicking():
     assert lo == pytest.approx(math.degrees(math.acos(0.8)) + 1.0, rel=1e-12)
     assert hi == 120.0
     assert theta_domain(Striped(period=1e-4, width=2e-5, contact_angle=90.0)) == (5.0, 120.0)
+
+
+@pytest.mark.slow
+def test_round_trip_contact_area_alone():
+    f = _forward(70.0, SINE)
+    r = _inverse(SINE, contact_area=f.contact_area)
+    assert r.misfit_dof == 0 and r.diameter_parallel is None
+    assert abs(r.contact_angle - 70.0) <= r.contact_angle_error
+    assert math.isfinite(r.dtheta_dcontact_area) and r.dtheta_dcontact_area < 0
