@@ -84,7 +84,8 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
                                  density=0.0, gravity=STANDARD_GRAVITY, gamma_sv=None,
                                  tol=None, substrate=None, diameter_parallel=None,
                                  diameter_perpendicular=None, uncertainty_parallel=None,
-                                 uncertainty_perpendicular=None, uncertainty_area=None):
+                                 uncertainty_perpendicular=None, uncertainty_area=None,
+                                 theta_start=None):
     """Equilibrium contact angle of a sessile drop from its base diameter or contact area.
 
     Parameters
@@ -119,6 +120,9 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
     uncertainty_parallel, uncertainty_perpendicular, uncertainty_area : float, optional
         Striped or grooved substrate: standard uncertainties of the measured diameters [m]
         and area [m^2]; they weight the fit and give ``contact_angle_uncertainty``.
+    theta_start : float, optional
+        Striped or grooved substrate: start angle [deg] of the search, e.g. the answer at
+        a neighbouring composition (default: the flat reading of the footprint).
 
     Returns
     -------
@@ -141,7 +145,7 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
                  "diameter_perpendicular": diameter_perpendicular,
                  "uncertainty_parallel": uncertainty_parallel,
                  "uncertainty_perpendicular": uncertainty_perpendicular,
-                 "uncertainty_area": uncertainty_area}
+                 "uncertainty_area": uncertainty_area, "theta_start": theta_start}
     if substrate is not None and hasattr(substrate, "geometry"):   # a catalogue Substrate
         substrate = substrate.geometry
     if substrate is not None and not getattr(substrate, "axisymmetric", True):

@@ -12,7 +12,7 @@ import warnings
 import pytest
 
 from mixwet import Scene, load_substrate, solve
-from mixwet.errors import InputError, MixwetWarning
+from mixwet.errors import ConvergenceError, InputError, MixwetWarning
 from mixwet.wetting.inverse import PatternedFootprintResult, contact_angle_from_footprint
 from mixwet.wetting.inverse_patterned import theta_domain
 from mixwet.wetting.substrate import Grooved, Striped
@@ -157,3 +157,100 @@ def test_round_trip_contact_area_alone():
     assert r.misfit_dof == 0 and r.diameter_parallel is None
     assert abs(r.contact_angle - 70.0) <= r.contact_angle_error
     assert math.isfinite(r.dtheta_dcontact_area) and r.dtheta_dcontact_area < 0
+
+
+# --- the search's logic on stated forward maps (no mesh solves) ------------------------------
+# A fake forward solve: D_par(theta), D_perp(theta) given as functions, error estimate 1e-4,
+# regime from extra["grooves"] / extra["pinning"]. Checks what the inverse does with maps the
+# mesh tier may produce (a gap between regimes, a fold, failures), in milliseconds.
+
+def _fake_solve(monkeypatch, dpar, dper, regime=lambda th: "Gibbs limit", fail=()):
+    import types
+
+    import mixwet.wetting.solve as solve_mod
+    from mixwet.errors import ConvergenceError
+
+    calls = []
+
+    def fake(scene, tol=None, **kw):
+        th = float(scene.contact_angle)
+        calls.append(th)
+        if any(abs(th - f) < 1e-9 for f in fail):
+            raise ConvergenceError("fake mesh failure", 1, 1.0)
+        a, b = dpar(th), dper(th)
+        return types.SimpleNamespace(
+            base_diameter_parallel=a, base_diameter_perpendicular=b,
+            contact_area=math.pi / 4 * a * b, error_estimate=1e-4, spreads=False,
+            converged=True, extra={"grooves": "effective", "pinning": regime(th)})
+
+    monkeypatch.setattr(solve_mod, "solve", fake)
+    return calls
+
+
+def _lin(d0, slope):        # D = d0 + slope * (theta - 60) [m], slope [m/deg]
+    return lambda th: d0 + slope * (th - 60.0)
+
+
+def test_fake_linear_map_is_inverted_exactly(monkeypatch):
+    calls = _fake_solve(monkeypatch, _lin(6e-3, -50e-6), _lin(2e-3, 20e-6))
+    r = contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=6e-3 - 50e-6 * 7.0,
+                                     diameter_perpendicular=2e-3 + 20e-6 * 7.0)
+    # a linear map: the root of the Gauss-Newton residual is theta = 67 exactly (to xtol)
+    assert r.contact_angle == pytest.approx(67.0, abs=1e-3)
+    assert r.misfit == pytest.approx(0.0, abs=1e-6)
+    assert r.dtheta_ddiameter_parallel == pytest.approx(-1 / 50e-6, rel=1e-9)
+    assert r.dtheta_ddiameter_perpendicular == pytest.approx(1 / 20e-6, rel=1e-9)
+    assert len(set(calls)) == r.iterations <= 8
+
+
+def test_fake_inconsistent_diameters_give_the_weighted_fit_and_misfit(monkeypatch):
+    _fake_solve(monkeypatch, _lin(6e-3, -50e-6), _lin(2e-3, 20e-6))
+    # D_par says 67 deg, D_perp says 63 deg; equal resolution sigma_i (set by the fake's 1e-4
+    # error and the CD's 1.6 um pitch): the fit lies between, nearer the better-resolved one
+    r = contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=6e-3 - 50e-6 * 7.0,
+                                     diameter_perpendicular=2e-3 + 20e-6 * 3.0)
+    assert 63.0 < r.contact_angle < 67.0
+    assert r.angle_from["diameter_parallel"] == pytest.approx(67.0, abs=1e-3)
+    assert r.angle_from["diameter_perpendicular"] == pytest.approx(63.0, abs=1e-3)
+    assert r.misfit > 100.0      # 4 deg apart against resolutions of ~0.1 deg
+
+
+def test_fake_fold_is_refused(monkeypatch):
+    # D_par falls to a minimum of 5 mm at 60 deg and rises again; a footprint below the
+    # minimum sends the search into the fold, which it reports instead of answering
+    fold = lambda th: 5e-3 + 2e-6 * (th - 60.0) ** 2   # noqa: E731
+    _fake_solve(monkeypatch, fold, _lin(2e-3, 0.0))
+    with pytest.raises(ConvergenceError, match="not monotone"):
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=4.9e-3, theta_start=52.0)
+
+
+def test_fake_gap_between_regimes_is_an_input_error(monkeypatch):
+    # D_par jumps up by 1 mm where the regime changes at 55 deg: 6.3 mm is never reached
+    dpar = lambda th: (7e-3 if th < 55 else 6.6e-3) - 50e-6 * (th - 55.0)  # noqa: E731
+    reg = lambda th: "as-deposited" if th < 55 else "Gibbs limit"  # noqa: E731
+    _fake_solve(monkeypatch, dpar, _lin(2e-3, 10e-6), reg)
+    with pytest.raises(InputError, match="gap of a regime change"):
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=6.8e-3)
+
+
+def test_fake_impossible_footprint_names_both_ends(monkeypatch):
+    _fake_solve(monkeypatch, _lin(6e-3, -50e-6), _lin(2e-3, 20e-6))
+    lo, hi = theta_domain(CD)
+    with pytest.raises(InputError) as e:
+        contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=9e-3)    # needs theta < lo
+    lo_d, hi_d = 6e-3 - 50e-6 * (lo - 60.0), 6e-3 - 50e-6 * (hi - 60.0)
+    assert f"between {hi_d:.6g} and {lo_d:.6g}" in str(e.value) and "wicking" in str(e.value)
+
+
+def test_fake_failed_forward_solve_is_replaced_by_a_neighbour(monkeypatch):
+    # the inverse's first probe is its start angle: fail exactly there
+    calls = _fake_solve(monkeypatch, _lin(6e-3, -50e-6), _lin(2e-3, 20e-6), fail=(64.0,))
+    r = contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=6e-3 - 50e-6 * 7.0, theta_start=64.0)
+    assert calls[0] == 64.0 and calls[1] == pytest.approx(63.5)
+    assert r.contact_angle == pytest.approx(67.0, abs=1e-3)
