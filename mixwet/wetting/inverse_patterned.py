@@ -70,8 +70,8 @@ from ..errors import ConvergenceError, InputError, MixwetWarning
 from .scene import STANDARD_GRAVITY, Scene
 from .substrate import Grooved, Striped
 
-__all__ = ["patterned_angle_from_footprint", "PatternedFootprintResult", "THETA_RANGE_PATTERNED",
-           "PROBE_STEP"]
+__all__ = ["patterned_angle_from_footprint", "PatternedFootprintResult", "theta_domain",
+           "THETA_RANGE_PATTERNED", "PROBE_STEP"]
 
 THETA_RANGE_PATTERNED = (5.0, 120.0)  # [deg]
 PROBE_STEP = 3.0                      # [deg], first slope probe
@@ -206,6 +206,11 @@ class PatternedFootprintResult:
 def theta_domain(substrate) -> tuple[float, float]:
     """The searched range of theta_Y [deg]: ``THETA_RANGE_PATTERNED``, on grooves raised to
     1 deg above the wicking bound acos(1/r) (r cos theta_Y >= 1 wicks: no drop).
+
+    Parameters
+    ----------
+    substrate : Striped or Grooved
+        The pattern; a groove's roughness r [-] sets the lower end.
 
     Examples
     --------
