@@ -21,7 +21,9 @@ from .drop import add_liquid_arguments, json_safe, number
 def add_parser(subparsers):
     p = subparsers.add_parser("angle", help="contact angle from a footprint (diameter or area)",
                               description="Equilibrium contact angle and gamma_sl (Young) from a "
-                              "measured base diameter or contact area, the volume and the liquid.")
+                              "measured base diameter or contact area, the volume and the liquid. "
+                              "On a grooved or striped --substrate: the Young angle fitted to the "
+                              "diameters along and across the pattern through the mesh tier.")
     p.add_argument("--diameter", help="base diameter, e.g. 5.2mm or 0.0052 [m]")
     p.add_argument("--contact-area", help="wetted area, e.g. 21mm2 [m^2]")
     p.add_argument("--diameter-parallel", help="grooved/striped substrate: footprint extent "
