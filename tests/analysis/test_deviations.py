@@ -154,12 +154,12 @@ def test_no_flags_invented_on_a_smooth_measured_set(zero_g):
     t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0, normalise="none")
     assert not t["flag"].any()
     assert "flagged concentrations: none" in summarize(t)
-    # under the default normalisation (each series by its first value) a uniform scale factor,
-    # e.g. pores smaller than drops, cancels: the measured deviation is zero
+    # default normalisation: each series by its own first value
     meas = synthetic_measured(zero_g, np.full(len(zero_g.table), 1.05))
     t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0)
-    np.testing.assert_allclose(t["deviation_measured"], 0.0, atol=1e-15)
     Dn_m = t["diameter_measured_m"] / t["diameter_measured_m"].iloc[0]
+    Dn_i = t["diameter_ideal_m"] / t["diameter_ideal_m"].iloc[0]
+    np.testing.assert_allclose(t["deviation_measured"], Dn_m - Dn_i, atol=1e-15)
     np.testing.assert_allclose(t["difference"], t["diameter_norm_sim"] - Dn_m, atol=1e-15)
 
 
@@ -173,13 +173,21 @@ def test_default_grid_is_the_seeds():
     rel = t["rel_deviation_sim"].to_numpy()
     # pure ends: both sides are the same pure liquid (exact up to the 1e-6 solver tolerance)
     assert abs(rel[0]) < 1e-9 and abs(rel[-1]) < 1e-9
-    # Butler puts the mixture's sigma below the ideal line: lower angle, wider drop inside
-    assert (rel[1:-1] > 0).all()
+    # methanol + ethanol is ideal in sigma within Konobeev & Lyapin 1970's u = 0.3 mN/m
+    # (data/measured/konobeev1970-methanol-ethanol.csv): Butler stays within that of the ideal
+    # line, so the diameters differ by well under 1 % (measured: at most 0.24 %)
+    excess = (t["gamma_lv_sim_N_per_m"] - t["gamma_lv_ideal_N_per_m"]).abs()
+    assert (excess < 0.3e-3).all()
+    assert (np.abs(rel[1:-1]) < 5e-3).all() and (np.abs(rel[1:-1]) > 0).all()
 
 
 def test_bundled_lookup():
     assert bundled_measured_for("methanol-water") == "vazquez1995-methanol-water"
-    assert bundled_measured_for("methanol-ethanol") is None
+    # Konobeev & Lyapin 1970 (data/measured/konobeev1970-methanol-ethanol.csv), either order
+    assert bundled_measured_for("methanol-ethanol") == "konobeev1970-methanol-ethanol"
+    assert bundled_measured_for("ethanol-methanol") == "konobeev1970-methanol-ethanol"
+    assert bundled_measured_for("ethanol-water") == "vazquez1995-ethanol-water"
+    assert bundled_measured_for("ethanol-methanol-water") is None
 
 
 @pytest.mark.parametrize("kw,param", [
@@ -327,10 +335,32 @@ def test_contact_angle_uncertainty_propagates():
 def test_reversed_system_order_uses_the_same_measurements():
     # Vazquez 1995 is tabulated as methanol(1)+water(2); asking for water-methanol must find the
     # same set and convert the compositions (x_water = 1 - x_methanol in mole fraction).
-    from mixwet.analysis.deviations import _measured_at, bundled_measured_for
+    from mixwet.analysis.deviation_inputs import measured_at
 
     assert bundled_measured_for("water-methanol") == "vazquez1995-methanol-water"
-    fwd = _measured_at("vazquez1995-methanol-water", "methanol-water", 298.15, "mole")
-    rev = _measured_at("vazquez1995-methanol-water", "water-methanol", 298.15, "mole")
+    fwd = measured_at("vazquez1995-methanol-water", "methanol-water", 298.15, "mole")
+    rev = measured_at("vazquez1995-methanol-water", "water-methanol", 298.15, "mole")
     assert np.allclose(rev["x1"].to_numpy(), 1.0 - fwd["x1"].to_numpy()[::-1], rtol=0, atol=1e-12)
     assert np.array_equal(rev["sigma_N_per_m"].to_numpy(), fwd["sigma_N_per_m"].to_numpy()[::-1])
+
+
+def test_failed_perturbed_solve_is_a_note_not_a_bare_nan(monkeypatch):
+    import mixwet.wetting.solve as S
+    from mixwet.errors import ConvergenceError
+
+    real = S.solve
+
+    def picky(scene, method="auto", tol=1e-6, **kw):
+        if abs(scene.contact_angle - 61.0) < 1e-9:  # the 60 deg point moved by its 1 deg u
+            raise ConvergenceError("test-injected", 1, 1.0)
+        return real(scene, method=method, tol=tol, **kw)
+
+    monkeypatch.setattr(S, "solve", picky)
+    # SYNTHETIC angles with a 1 deg standard uncertainty (test only)
+    meas = pd.DataFrame({"x1": [0.0, 0.1, 0.2], "basis": "mole", "T_K": 298.15,
+                         "contact_angle_deg": [80.0, 60.0, 40.0], "contact_angle_deg_uncertainty": 1.0,
+                         "source": "SYNTHETIC", "system": "methanol-water"})
+    t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0)
+    u = t["diameter_sim_uncertainty_m"].to_numpy()
+    assert np.isnan(u[1]) and np.isfinite(u[[0, 2]]).all()
+    assert "sim diameter uncertainty not propagated" in t["note"].iloc[1]

@@ -13,9 +13,8 @@ import numpy as np
 import pytest
 
 from mixwet.errors import InputError
-from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stretched_start
-from mixwet.wetting.mesh.measure import mesh_quality
-from mixwet.wetting.mesh.quality import equiangulate, quality_report, triangle_quality
+from mixwet.wetting.mesh.build import build_from_profile, cap_profile
+from mixwet.wetting.mesh.quality import equiangulate, mesh_quality, triangle_quality
 from mixwet.wetting.mesh.solver import solve_mesh
 from mixwet.wetting.mesh.substrates.effective import (
     band_wall,
@@ -39,8 +38,7 @@ def _volume(X, T):
 def test_stretched_start_geometry():
     r, z, _ = cap_profile(60.0)
     round_ = build_from_profile(r, z, 16)
-    with stretched_start(2.0):
-        m = build_from_profile(r, z, 16)
+    m = build_from_profile(r, z, 16, stretch=2.0)
     # the map (2x, y/2, z) keeps the enclosed volume (closed by the flat base); the
     # discrete meshes differ only by the re-spaced ring angles: O(h^2), n = 16 -> < 1 %
     assert abs(_volume(m.X, m.T) / _volume(round_.X, round_.T) - 1) < 1e-2
@@ -48,8 +46,7 @@ def test_stretched_start_geometry():
     assert P[:, 0].max() / P[:, 1].max() == pytest.approx(4.0, rel=1e-12)
     # equal arcs on the contact line: the chords of equal arcs differ by the chord deficit
     # (kappa h)^2 / 24, largest at the ends (1.5 % measured at n = 16, ~0.4 % at n = 32)
-    with stretched_start(2.0):
-        P32 = build_from_profile(r, z, 32).X[-192:]
+    P32 = build_from_profile(r, z, 32, stretch=2.0).X[-192:]
     arcs = np.linalg.norm(np.roll(P32, -1, 0) - P32, axis=1)
     assert arcs.max() / arcs.min() < 1.01
     # move directions of the line: horizontal unit outward normals of the ellipse
@@ -63,8 +60,8 @@ def test_stretched_start_geometry():
 
 
 def test_stretched_start_rejects_shrink():
-    with pytest.raises(InputError), stretched_start(0.5):
-        pass
+    with pytest.raises(InputError, match="stretch"):
+        build_from_profile(*cap_profile(60.0)[:2], 8, stretch=0.5)
 
 
 @pytest.mark.parametrize("frac", [0.45, 0.35])
@@ -80,11 +77,11 @@ def test_rivulet_band_solves_valid_mesh(frac):
     th_w = math.degrees(math.acos(_wenzel_cos(SCENE)))
     a_w = cap_radius(SCENE.volume, th_w) * math.sin(math.radians(th_w))
     b = frac * a_w
-    with stretched_start(start_stretch_for_band(b, a_w)):
-        r = solve_mesh(SCENE, 1e-3, rings=8, _wall=(band_wall(SCENE, b, L), th_w, {}))
+    st = start_stretch_for_band(b, a_w)
+    r = solve_mesh(SCENE, 1e-3, rings=8, _wall=(band_wall(SCENE, b, L), th_w, {"start_stretch": st}))
     q = r.extra["quality"]
     assert q["inverted"] == 0 and q["min_quality"] > 0.5
-    rep = quality_report(*r.mesh)
+    rep = mesh_quality(*r.mesh)
     assert rep["degenerate"] == 0 and rep["min_angle_deg"] > 20.0   # measured 29.4, 28.1
     assert r.aspect_ratio > 3.0
     assert r.extra["volume_error"] < 1e-10
@@ -147,16 +144,9 @@ def test_equiangulation_of_stretched_start(stretch):
     oriented triangulation of the same disk, and better triangles. Bound: min quality 0.6,
     min angle 30 deg (measured 0.72/35.5 deg at 1.5 and 0.69/34.6 deg at 2.0 on 16 rings;
     the unflipped meshes: 0.16/14.3 deg and 0.06/8.1 deg)."""
-    from mixwet.wetting.mesh import build
-
     r, z, _ = cap_profile(45.0)
-    with stretched_start(stretch):
-        m = build_from_profile(r, z, 16)
-        tok = build._EQUIANGULATE.set(False)
-        try:
-            raw = build_from_profile(r, z, 16)
-        finally:
-            build._EQUIANGULATE.reset(tok)
+    m = build_from_profile(r, z, 16, stretch=stretch)
+    raw = build_from_profile(r, z, 16, stretch=stretch, equiangulate=False)
     assert np.array_equal(m.X, raw.X) and np.array_equal(m.line, raw.line)
     assert len(m.T) == len(raw.T)
     # same boundary: edges used once are exactly the contact-line edges, in both meshes
@@ -173,7 +163,7 @@ def test_equiangulation_of_stretched_start(stretch):
         return 0.5 * np.cross(b - a, c - a)[:, 2]
     assert np.all(proj_area(m.T) > 0)
     assert proj_area(m.T).sum() == pytest.approx(proj_area(raw.T).sum(), rel=1e-12)
-    rep = quality_report(m.X, m.T, m.D)
+    rep = mesh_quality(m.X, m.T, m.D)
     assert rep["inverted"] == 0 and rep["degenerate"] == 0
     assert rep["min_quality"] > 0.6 and rep["min_angle_deg"] > 30.0
     assert rep["min_quality"] > 3 * triangle_quality(raw.X, raw.T).min()

@@ -1,4 +1,4 @@
-"""Mesh-quality maintenance of converged levels (remesh.py) and the robust band search of the
+"""Mesh-quality maintenance of converged levels (maintenance.py) and the robust band search of the
 effective groove model (effective._edge_search).
 
 Scenes: a drop (theta_Y 70 deg) centred on a non-wetting stripe (170 deg, width 1, period 2)
@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from mixwet.errors import ConvergenceError
-from mixwet.wetting.mesh import remesh, solver
+from mixwet.wetting.mesh import maintenance, solver
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stitch
-from mixwet.wetting.mesh.quality import quality_report
+from mixwet.wetting.mesh.quality import mesh_quality
 from mixwet.wetting.mesh.solver import solve_mesh
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Flat, Striped
@@ -60,16 +60,23 @@ def test_deformed_levels_are_maintained(sc, rings, monkeypatch):
     reps = r.extra["mesh_maintenance"]
     assert all(m["rebuilt"] for m in reps)           # one family for the extrapolation
     for m in reps:
-        assert m["min_quality_after"] >= remesh.Q_MIN
+        assert m["min_quality_after"] >= maintenance.Q_MIN
         assert m["newton_iterations"] > 0 and m["flips"] > 0
     X, T = r.mesh
-    rep = quality_report(X, T)
-    assert rep["min_quality"] >= remesh.Q_MIN and rep["degenerate"] == 0
+    rep = mesh_quality(X, T)
+    assert rep["min_quality"] >= maintenance.Q_MIN and rep["degenerate"] == 0
     assert r.extra["quality"]["inverted"] == 0 and abs(r.volume - 1.0) < 1e-10
     # without maintenance the same scene ends well below the threshold (measured 0.063, 0.10)
     _without_maintenance(monkeypatch)
-    o = solve_mesh(sc, rings=rings)
-    assert o.extra["quality"]["min_quality"] < 0.5 * remesh.Q_MIN
+    try:
+        o = solve_mesh(sc, rings=rings)
+    except ConvergenceError as e:
+        # the distorted levels do not converge like h^2 and their observed-order estimate
+        # leaves the asymptotic range (measured 0.38 for the non-wetting stripes on 10
+        # rings): refused, which is the point
+        assert "asymptotic" in str(e)
+        return
+    assert o.extra["quality"]["min_quality"] < 0.5 * maintenance.Q_MIN
     # the answer moves by less than the two error estimates together (both estimate the
     # distance to the same continuum solution; measured: energy 0.55 % and 0.12 %)
     tol = r.error_estimate + o.error_estimate
@@ -105,7 +112,7 @@ def test_stitch_angles_matches_ring_stitch():
     for m0, m1 in [(1, 6), (6, 12), (12, 18), (7, 9)]:
         a0 = 2 * np.pi * np.arange(m0) / m0
         a1 = 2 * np.pi * np.arange(m1) / m1
-        assert np.array_equal(remesh.stitch_angles(3, a0, 3 + m0, a1), stitch(3, m0, 3 + m0, m1))
+        assert np.array_equal(maintenance.stitch_angles(3, a0, 3 + m0, a1), stitch(3, m0, 3 + m0, m1))
 
 
 def test_redistribute_keeps_the_contact_line_on_the_substrate():
@@ -114,7 +121,7 @@ def test_redistribute_keeps_the_contact_line_on_the_substrate():
     X = m.X.copy()
     X[m.line, 0] *= 1.5           # an elongated line, as a wetting stripe leaves it
     ph = np.arctan2(m.uv[:, 1], m.uv[:, 0]) % (2 * np.pi)
-    Xn, Dn, phn = remesh.redistribute(X, m.D, m.ring_start, ph)
+    Xn, Dn, phn = maintenance.redistribute(X, m.D, m.ring_start, ph)
     assert np.all(Xn[m.line, 2] == 0.0) and np.all(Dn[m.line, 2] == 0.0)
     assert np.allclose(np.linalg.norm(Dn, axis=1), 1.0, atol=1e-12)
     for k in range(1, len(m.ring_start) - 1):      # angles increase along every ring
@@ -194,3 +201,67 @@ def test_effective_band_is_stable_under_round_off(monkeypatch):
     assert a.contact_angle_perpendicular <= a.extra["pinning_limit_deg"]
     assert a.extra["band_refinement"].startswith("edge search")
     assert math.isfinite(a.error_estimate)
+
+
+# --- the effective model's estimate: band-edge uncertainty, no silent tolerance floor ------
+
+class _Fake:
+    """A band solve's result as the effective model reads it (synthetic numbers): the
+    angle across falls by 0.13 deg per groove edge (as measured on the catalogue CD-R
+    drop), the raw angles of the three levels approach it by ``spread`` [deg]."""
+
+    def __init__(self, b, spread, est, pitch):
+        self.contact_angle_perpendicular = 120.0 - 0.13 * (b - 1e-3) / pitch
+        a = self.contact_angle_perpendicular
+        self.extra = {"raw": {"contact_angle_perpendicular": [a - 4 * spread, a - 2 * spread,
+                                                              a - spread]},
+                      "levels": [20, 40, 80]}
+        self.base_diameter_perpendicular = 2 * b
+        self.base_diameter_parallel = 1.1e-5 / b
+        self.height, self.contact_area, self.energy = 1e-3, 7e-6 * (b / 1e-3), 1e-7
+        self.error_estimate, self.reason = est, "requested"
+
+    def replace(self, **kw):
+        for k, v in kw.items():
+            setattr(self, k, v)
+        return self
+
+
+def _effective_with(monkeypatch, spread, tol, est=3.5e-5):
+    from mixwet.scenes import substrate_geometry
+    from mixwet.wetting.mesh.substrates import effective
+
+    sub = substrate_geometry("grooved-polycarbonate")
+    sc = Scene(volume=9e-9, surface_tension=0.022, contact_angle=70.0, density=785.0,
+               substrate=sub)
+    monkeypatch.setattr(effective, "_solve_band", lambda solve, scene, t, wall, th_w, b, a_w,
+                        **o: _Fake(b, spread, est, sub.pitch))
+    return effective.solve_grooved_effective(sc, tol, None)
+
+
+def test_effective_estimate_covers_an_uncertain_band_edge(monkeypatch):
+    # raw angles still moving by 0.25 deg between the two finest levels: the edge is
+    # uncertain by several grooves, each worth pitch / b = 1.6e-3 of the width across, so
+    # the result may not say converged at tol 1e-3 (it used to: estimate 3.5e-5)
+    r = _effective_with(monkeypatch, 0.25, 1e-3)
+    band = r.extra["band_edge"]
+    assert band["uncertain_edges"] >= 2 and band["per_edge"] > 1.5e-3
+    assert r.error_estimate >= band["uncertain_edges"] * band["per_edge"]
+    assert not r.converged and "pinning edge uncertain" in r.reason
+
+
+def test_effective_certain_edge_keeps_the_mesh_estimate(monkeypatch):
+    # raw angles settled (1e-6 deg): the edge is certain and the estimate is the mesh one
+    r = _effective_with(monkeypatch, 1e-6, 1e-3)
+    assert r.extra["band_edge"]["uncertain_edges"] == 0
+    assert r.error_estimate == pytest.approx(3.5e-5) and r.converged
+    assert r.extra["tol_floor"] is None
+
+
+def test_effective_tol_below_the_floor_is_not_converged(monkeypatch):
+    # the band solves run at tol >= 1e-4; asked for 1e-6, the result says so
+    from mixwet.wetting.mesh.substrates.effective import TOL_FLOOR
+
+    r = _effective_with(monkeypatch, 1e-6, 1e-6)
+    assert r.extra["tol_floor"] == TOL_FLOOR == 1e-4
+    assert not r.converged and r.error_estimate > 1e-6 and "floor" in r.reason

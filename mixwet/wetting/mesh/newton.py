@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import ConvergenceError
-from .geometry import _dot, area_s, area_terms, cross, gravity_s, gravity_terms, volume_s, volume_terms
+from .geometry import AREA, GRAVITY, VOLUME, _dot, axis_gradient, cross, in_moves, total
 from .wall import WallField, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
@@ -54,7 +54,7 @@ class DropProblem:
         self._lcols = np.broadcast_to(e[:, None, :], (len(e), 2, 2)).ravel()
         # per-topology constants of the fused kernel (fixed directions D, flat substrate):
         # corner k's pair (k+1, k+2) cross products of the move directions, and the
-        # constant parts of the gravity Hessian (see geometry.gravity_s)
+        # constant parts of the gravity Hessian (see geometry.GRAVITY)
         self._Tf = T.ravel()
         self._Dline = D[line, :2]
         Dt = self._Dt
@@ -84,22 +84,27 @@ class DropProblem:
         D[self.line, 2] = self.groove.df(X[self.line, 1]) * D[self.line, 1]
         return D[self.T]
 
-    def _sub(self, X, field, hessian=False):
+    def _line_integral(self, X, field, hessian=False):
+        """Contact-line integral -loop W(y) dx (:func:`.wall.wall_terms`) of ``field`` at
+        positions X: on grooves, the wetted substrate's share of the volume and of
+        int z dV (:mod:`.substrates.grooves`)."""
         return wall_terms(X[self.line, :2], field, hessian)
+
+    def _corners(self, X):
+        return X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
 
     def volume_only(self, s):
         X = self.positions(s)
-        a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
-        V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
+        V = total(VOLUME, X, self.T, self._corners(X))
         if self.groove is not None:
-            V += self._sub(X, self.groove.volume)[0]
+            V += self._line_integral(X, self.groove.volume)[0]
         return V
 
     def volume(self, s, grad=False):
         X = self.positions(s)
-        V, gV, _ = volume_s(X, self.T, self.dirs(X), hessian=False)
+        V, gV, _ = in_moves(VOLUME, X, self.T, self.dirs(X), hessian=False)
         if self.groove is not None:
-            Vs, gs_, _ = self._sub(X, self.groove.volume)
+            Vs, gs_, _ = self._line_integral(X, self.groove.volume)
             V += Vs
         if grad:
             g = np.bincount(self.T.ravel(), weights=gV.ravel(), minlength=self.N)
@@ -111,34 +116,28 @@ class DropProblem:
     def parts(self, s):
         """Dimensionless A_lv, A_sl (footprint), Z = int z dV, E_wall, V and E."""
         X = self.positions(s)
-        a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
-        n = cross(b - a, c - a)
-        A = 0.5 * float(np.sqrt(np.einsum("mk,mk->m", n, n)).sum())
-        z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-        S = z.sum(1)
-        Z = float((n[:, 2] * 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)).sum()) / 24.0
+        co = self._corners(X)
+        A = float(total(AREA, X, self.T, co))
+        Z = float(total(GRAVITY, X, self.T, co))
+        V = float(total(VOLUME, X, self.T, co))
         P = X[self.line, :2]
         Ew = wall_terms(P, self.wall, hessian=False)[0]
         Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0)
         Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
-        V = float(np.einsum("mk,mk->", a, cross(b, c))) / 6.0
         if self.groove is not None:
-            V += self._sub(X, self.groove.volume)[0]
-            Z += self._sub(X, self.groove.gravity)[0]
+            V += self._line_integral(X, self.groove.volume)[0]
+            Z += self._line_integral(X, self.groove.gravity)[0]
         return dict(A=A, Asl=Asl, Z=Z, Ew=Ew, V=V, E=A + self.bond * Z + Ew)
 
     def energy(self, s):
         """Dimensionless energy only (line search)."""
         X = self.positions(s)
-        a, b, c = X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]]
-        n = cross(b - a, c - a)
-        E = 0.5 * np.sqrt(np.einsum("mk,mk->m", n, n)).sum()
+        co = self._corners(X)
+        E = total(AREA, X, self.T, co)
         if self.bond:
-            z = np.stack([a[:, 2], b[:, 2], c[:, 2]], 1)
-            S = z.sum(1)
-            E += self.bond * (n[:, 2] * 0.5 * (np.einsum("mi,mi->m", z, z) + S * S)).sum() / 24.0
+            E += self.bond * total(GRAVITY, X, self.T, co)
             if self.groove is not None:
-                E += self.bond * self._sub(X, self.groove.gravity)[0]
+                E += self.bond * self._line_integral(X, self.groove.gravity)[0]
         return E + wall_terms(X[self.line, :2], self.wall, hessian=False)[0]
 
     def evaluate(self, s, p=0.0, hessian=True):
@@ -158,10 +157,10 @@ class DropProblem:
 
     def _evaluate_fused(self, s):
         """:meth:`evaluate` for fixed move directions in one pass over the triangles: the
-        area, volume and gravity terms of geometry.area_s / volume_s / gravity_s share
+        area, volume and gravity forms of :mod:`.geometry` (AREA, VOLUME, GRAVITY) share
         the corner gathers and the (constant) direction cross products, and the Hessian is
-        built only on request. Each quantity is formed by the same floating-point
-        operations as in those kernels, so both paths agree bit for bit (tested)."""
+        built only on request. The fast path of flat and striped substrates; a test checks
+        it against :meth:`_evaluate_kernels`, the definitions, at round-off level."""
         X = self.X0 + s[:, None] * self.D
         XT = X[self.T]                                   # (M, 3 corners, xyz)
         a, b, c = XT[:, 0], XT[:, 1], XT[:, 2]
@@ -179,8 +178,8 @@ class DropProblem:
         gt = gA
         bond = self.bond
         if bond:
-            # contiguous (M, 3) copies: einsum's and sum's short reductions then run the
-            # same loops as in gravity_s (strided inputs can change the summation order)
+            # contiguous (M, 3) copies: einsum's and sum's short reductions run faster on
+            # them (and in a fixed order) than on the strided corner views
             x = np.ascontiguousarray(XT[..., 0])
             z = np.ascontiguousarray(XT[..., 2])
             yn = np.ascontiguousarray(e[..., 1])         # y_{k+1} - y_{k+2}
@@ -230,8 +229,7 @@ class DropProblem:
             Hs = Hs + self.bond * HZ
         Hl = self._Hl_uniform if self.wall.uniform is not None else None
         if Hl is None:
-            Hw = wall_terms(P, self.wall, True)[2]
-            Hl = np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
+            Hl = self._line_blocks(wall_terms(P, self.wall, True)[2])
             if self.wall.uniform is not None:
                 # a homogeneous wall's Hessian blocks do not depend on the positions, and the
                 # move directions are fixed: the same blocks at every step
@@ -239,26 +237,34 @@ class DropProblem:
         data = np.concatenate([Hs.ravel(), Hl.ravel()])
         return _Hess(self, data)
 
+    def _line_blocks(self, Hw):
+        """Per-edge (m, 2, 2) Hessian blocks in the line vertices' move coordinates from the
+        (m, 4, 4) blocks of :func:`.wall.wall_terms` in (x_i, y_i, x_j, y_j)."""
+        return np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
+
     def _evaluate_kernels(self, s, p=0.0, hessian=True):
-        """:meth:`evaluate` from the separate geometry kernels (any substrate, grooves
-        included)."""
+        """:meth:`evaluate` from the term definitions (:mod:`.geometry` for the triangles,
+        :func:`.wall.wall_terms` for the contact line): any substrate, grooves included.
+
+        E = AREA + bond GRAVITY + wall, constraint VOLUME; on grooves the contact line
+        adds the footprint's volume and gravity line integrals and rides on z = f(y)."""
         X = self.positions(s)
         Dt = self.dirs(X)
-        co = (X[self.T[:, 0]], X[self.T[:, 1]], X[self.T[:, 2]])
-        A, gA, HA = area_s(X, self.T, Dt, hessian, co)
-        V, gV, HV = volume_s(X, self.T, Dt, hessian, co)
+        co = self._corners(X)
+        A, gA, HA = in_moves(AREA, X, self.T, Dt, hessian, co)
+        V, gV, HV = in_moves(VOLUME, X, self.T, Dt, hessian, co)
         E, gt = A, gA
         if self.bond:
-            Z, gZ, HZ = gravity_s(X, self.T, Dt, hessian, co)
+            Z, gZ, HZ = in_moves(GRAVITY, X, self.T, Dt, hessian, co)
             E = E + self.bond * Z
             gt = gt + self.bond * gZ
         Ew, gw, Hw = wall_terms(X[self.line, :2], self.wall, hessian)
         E = E + Ew
         if self.groove is not None:
-            Vs, gVl, HVl = self._sub(X, self.groove.volume, hessian)
+            Vs, gVl, HVl = self._line_integral(X, self.groove.volume, hessian)
             V = V + Vs
             if self.bond:
-                Zs, gZl, HZl = self._sub(X, self.groove.gravity, hessian)
+                Zs, gZl, HZl = self._line_integral(X, self.groove.gravity, hessian)
                 E = E + self.bond * Zs
                 gw = gw + self.bond * gZl
                 if hessian:
@@ -276,16 +282,15 @@ class DropProblem:
             Hs = Hs + self.bond * HZ
         if self.groove is not None:
             Hw = Hw - p * HVl
-        Hl = np.einsum("eak,eakbl,ebl->eab", self._Dl, Hw.reshape(-1, 2, 2, 2, 2), self._Dl)
-        data = np.concatenate([Hs.ravel(), Hl.ravel()])
+        data = np.concatenate([Hs.ravel(), self._line_blocks(Hw).ravel()])
         H = _Hess(self, data)
         if self.groove is not None:
             # second derivative of the line vertices' z = f(y(s)): g_z f''(y) d_y^2
             Tb = self._band
-            gz = area_terms(X, Tb, hessian=False)[1][self.line, 2]
-            gz = gz - p * volume_terms(X, Tb, hessian=False)[1][self.line, 2]
+            gz = axis_gradient(AREA, X, Tb, 2)[self.line]
+            gz = gz - p * axis_gradient(VOLUME, X, Tb, 2)[self.line]
             if self.bond:
-                gz = gz + self.bond * gravity_terms(X, Tb, hessian=False)[1][self.line, 2]
+                gz = gz + self.bond * axis_gradient(GRAVITY, X, Tb, 2)[self.line]
             dy = self.D[self.line, 1]
             H.add_diagonal(self.line, gz * self.groove.d2f(X[self.line, 1]) * dy * dy)
         return E, gs, V, gVs, H
@@ -362,16 +367,32 @@ class _Hess:
         return coo_matrix((self.data, (self.rows, self.cols)), shape=self.shape).toarray()
 
 
+# KKT patterns shared across problems of one topology, keyed by the triplet layout itself
+# (its bytes: equal keys mean equal arrays, so no collision can pick a wrong pattern)
 _PATTERN: dict = {}
+
+
+def _cached(prob, key, H):
+    """The entry cached on ``prob`` under ``key`` for H's triplet layout, or None. A
+    problem sees at most two layouts (with and without the grooves' line diagonal); the
+    stored rows and columns are compared in full, by identity first."""
+    hit = prob._pattern.get(key)
+    if hit is None:
+        return None
+    rows, cols, value = hit
+    same = (rows is H.rows or np.array_equal(rows, H.rows)) and \
+        (cols is H.cols or np.array_equal(cols, H.cols))
+    return value if same else None
+
 
 def _kkt_pattern(H):
     """CSC pattern of the bordered KKT matrix of H's triplet layout,
     cached on the problem (one topology) and, keyed by the layout, across problems."""
     prob, n = H.prob, H.N
-    pat = prob._pattern.get(len(H.rows))
+    pat = _cached(prob, len(H.rows), H)
     if pat is not None:
         return pat
-    key = (n, hash(H.rows.tobytes()), hash(H.cols.tobytes()))
+    key = (n, H.rows.dtype.str, H.rows.tobytes(), H.cols.dtype.str, H.cols.tobytes())
     pat = _PATTERN.get(key)
     if pat is None:
         idx = np.arange(n)
@@ -385,7 +406,7 @@ def _kkt_pattern(H):
         if len(_PATTERN) > 32:
             _PATTERN.clear()
         _PATTERN[key] = pat
-    prob._pattern[len(H.rows)] = pat
+    prob._pattern[len(H.rows)] = (H.rows, H.cols, pat)
     return pat
 
 
@@ -434,12 +455,13 @@ def _kkt_dense(H, g, shift):
     """Dense [[H + shift I, g], [g^T, 0]], its flat scatter index cached per topology."""
     n = H.N
     key = ("dense", len(H.rows))
-    lin = H.prob._pattern.get(key)
+    lin = _cached(H.prob, key, H)
     if lin is None:
         idx = np.arange(n)
         rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
         cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
-        lin = H.prob._pattern[key] = rows.astype(np.int64) * (n + 1) + cols
+        lin = rows.astype(np.int64) * (n + 1) + cols
+        H.prob._pattern[key] = (H.rows, H.cols, lin)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
     K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1)
     return _DenseLU(K)
