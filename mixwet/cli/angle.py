@@ -71,9 +71,9 @@ def run(args) -> int:
         args.diameter_perpendicular, "--diameter-perpendicular", "length")
     geometry = None
     if args.substrate:
-        from ..properties.substrates import load_substrate
+        from ..scenes import substrate_geometry
 
-        geometry = load_substrate(args.substrate).geometry
+        geometry = substrate_geometry(args.substrate)
     patterned = geometry is not None and not geometry.axisymmetric
     if patterned:
         if diameter is not None:

@@ -1,83 +1,28 @@
-"""The inverse problem: the contact angle from a measured footprint (base diameter or area).
+"""The inverse problem: the contact angle from a measured footprint (diameters or area).
 
 For a volatile liquid the contact angle is hard to measure but the wetted area (or the
-mark it leaves) is not. Given the footprint, the volume and the liquid's properties this
-returns the equilibrium contact angle, gamma_sl through Young's equation and the
-sensitivity d(theta)/d(diameter), so a measurement error can be propagated.
+mark it leaves) is not. :func:`contact_angle_from_footprint` takes the footprint, the volume
+and the liquid's properties and returns the Young angle, gamma_sl through Young's equation
+and the sensitivities, so a measurement error can be propagated:
 
-* No gravity (rho g = 0): closed form from the spherical cap, t = tan(theta/2) the real
-  root of t^3 + 3 t = 6 V / (pi a^3); every footprint is possible.
-* With gravity: a 1-D root on theta over the axisymmetric tier (safeguarded secant from
-  the cap's angle, bisection fallback inside [0.5, 179.5] deg); the base
-  diameter falls monotonically with theta, and footprints outside what theta in
-  [0.5, 179.5] deg gives are refused with an :class:`InputError`.
+* flat substrate (:mod:`.inverse_flat`): one base diameter or the area; the spherical cap's
+  closed form without gravity, a 1-D root over the axisymmetric tier with it;
+* striped or grooved substrate (:mod:`.inverse_patterned`): the footprint has two
+  diameters, along and across the pattern; give ``diameter_parallel`` and/or
+  ``diameter_perpendicular`` (or ``contact_area``) and one Young angle is fitted through the
+  mesh tier. One plain ``diameter`` there is refused: it does not say which extent it is.
 """
 
 from __future__ import annotations
 
-import math
-import time
-from dataclasses import asdict, dataclass
-
-from .._validate import in_range
-from ..errors import ConvergenceError, InputError
+from ..errors import InputError
+from .inverse_flat import THETA_RANGE, FootprintResult, flat_angle_from_footprint
 from .inverse_patterned import PatternedFootprintResult
-from .scene import STANDARD_GRAVITY, Scene
+from .scene import STANDARD_GRAVITY
+from .substrate import Flat, Grooved, Striped
 
 __all__ = ["contact_angle_from_footprint", "FootprintResult", "PatternedFootprintResult",
            "THETA_RANGE"]
-
-
-
-THETA_RANGE = (0.5, 179.5)  # [deg], validated range of the axisymmetric tier
-
-
-@dataclass(frozen=True)
-class FootprintResult:
-    """Contact angle inferred from a footprint.
-
-    Attributes
-    ----------
-    contact_angle : float
-        Equilibrium (Young) contact angle [deg].
-    gamma_sl : float or None
-        Solid-liquid tension gamma_sv - gamma_lv cos(theta) [N/m] (None without gamma_sv);
-        a negative value is returned as computed, with a :class:`MixwetWarning` (the inputs
-        are then inconsistent).
-    dtheta_ddiameter : float
-        Sensitivity d(theta)/d(base diameter) at fixed volume [deg/m] (negative).
-    base_diameter : float
-        The footprint diameter used [m].
-    tier : str
-        ``"cap"`` (closed form) or ``"axisym"``.
-    converged : bool
-        True if the root met ``tol``.
-    iterations : int
-        Forward solves used (0 for the closed form).
-    error_estimate : float
-        Estimated relative error of ``contact_angle`` [-].
-    wall_time : float
-        [s]
-    """
-
-    contact_angle: float
-    gamma_sl: float | None
-    dtheta_ddiameter: float
-    base_diameter: float
-    tier: str
-    converged: bool
-    iterations: int
-    error_estimate: float
-    wall_time: float
-
-    def to_dict(self) -> dict:
-        """JSON-ready record with SI-suffixed keys."""
-        d = asdict(self)
-        return {"contact_angle_deg": d["contact_angle"], "gamma_sl_N_per_m": d["gamma_sl"],
-                "dtheta_ddiameter_deg_per_m": d["dtheta_ddiameter"],
-                "base_diameter_m": d["base_diameter"], "tier": d["tier"],
-                "converged": d["converged"], "iterations": d["iterations"],
-                "error_estimate": d["error_estimate"], "solve_seconds": d["wall_time"]}
 
 
 def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, contact_area=None,
@@ -110,8 +55,8 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
         1e-11 <= tol < 1, default 1e-10. Striped or grooved: that of the forward mesh solves,
         default 1e-3 (see :func:`.inverse_patterned.patterned_angle_from_footprint`).
     substrate : Flat, Striped or Grooved, optional
-        The substrate geometry (default flat; a catalogue substrate from
-        :func:`mixwet.load_substrate` gives its ``geometry``). One that breaks axial symmetry
+        The substrate geometry (default flat; :func:`mixwet.scenes.substrate_geometry`
+        gives it for a catalogue substrate). One that breaks axial symmetry
         takes the footprint as ``diameter_parallel`` / ``diameter_perpendicular`` or
         ``contact_area``, not ``diameter``.
     diameter_parallel, diameter_perpendicular : float, optional
@@ -146,8 +91,9 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
                  "uncertainty_parallel": uncertainty_parallel,
                  "uncertainty_perpendicular": uncertainty_perpendicular,
                  "uncertainty_area": uncertainty_area, "theta_start": theta_start}
-    if substrate is not None and hasattr(substrate, "geometry"):   # a catalogue Substrate
-        substrate = substrate.geometry
+    if substrate is not None and not isinstance(substrate, (Flat, Striped, Grooved)):
+        raise InputError("substrate", substrate, "a Flat, Striped or Grooved geometry "
+                         "(mixwet.scenes.substrate_geometry gives it for a catalogue substrate)")
     if substrate is not None and not getattr(substrate, "axisymmetric", True):
         if diameter is not None:
             raise InputError("diameter", diameter, "diameter_parallel= and/or "
@@ -165,104 +111,6 @@ def contact_angle_from_footprint(*, volume, surface_tension, diameter=None, cont
         raise InputError(given[0], patterned[given[0]], "None on an axially symmetric substrate "
                          "(use diameter=; parallel and perpendicular diameters need a striped "
                          "or grooved substrate)")
-    if tol is None:
-        tol = 1e-10
-    t0 = time.perf_counter()
-    V = float(in_range("volume", volume, 0, None, lo_open=True, unit="m^3"))
-    gamma = float(in_range("surface_tension", surface_tension, 0, None, lo_open=True, unit="N/m"))
-    rho = float(in_range("density", density, 0, None, unit="kg/m^3"))
-    g = float(in_range("gravity", gravity, 0, None, unit="m/s^2"))
-    tol = float(in_range("tol", tol, 1e-11, 1, hi_open=True, unit="relative"))
-    if (diameter is None) == (contact_area is None):
-        raise InputError("diameter", diameter, "exactly one of diameter [m] and contact_area [m^2]")
-    if diameter is not None:
-        D = float(in_range("diameter", diameter, 0, None, lo_open=True, unit="m"))
-    else:
-        A = float(in_range("contact_area", contact_area, 0, None, lo_open=True, unit="m^2"))
-        D = 2.0 * math.sqrt(A / math.pi)
-    gsv = None if gamma_sv is None else float(in_range("gamma_sv", gamma_sv, 0, None, unit="N/m"))
-
-    from .cap import cap_angle_from_base
-
-    a = D / 2.0
-    theta = cap_angle_from_base(V, a)
-    if rho * g == 0.0:
-        t = math.tan(math.radians(theta) / 2.0)
-        dth_dD = -math.degrees(t * (3.0 + t * t) / (a * (1.0 + t * t) ** 2))
-        return FootprintResult(theta, _young(gsv, gamma, theta), dth_dD, D, "cap", True, 0,
-                               4e-16 * 10, time.perf_counter() - t0)
-
-    from .axisym import solve_axisym
-
-    fwd_tol = max(tol / 30.0, 1e-11)
-    count = [0]
-
-    def diam(theta_deg, t=fwd_tol):
-        count[0] += 1
-        return solve_axisym(Scene(V, gamma, theta_deg, density=rho, gravity=g), tol=t,
-                            n_profile=2, verify=False).base_diameter
-
-    lo, hi = THETA_RANGE
-    # range check at 1e-6 first (cheap), tightened only for a footprint right at a limit
-    d_lo, d_hi = diam(lo, max(fwd_tol, 1e-6)), diam(hi, max(fwd_tol, 1e-6))   # d_lo > d_hi
-    if not d_hi * (1 - 1e-5) <= D <= d_lo * (1 + 1e-5):
-        raise InputError("diameter", D, f"{d_hi:.6g} <= diameter <= {d_lo:.6g} [m] (the base "
-                         f"diameters of a {V:.3g} m^3 drop with theta in [{lo}, {hi}] deg)")
-    if not d_hi * (1 + 1e-5) <= D <= d_lo * (1 - 1e-5):
-        d_lo, d_hi = diam(lo), diam(hi)
-        if not d_hi <= D <= d_lo:
-            raise InputError("diameter", D, f"{d_hi:.6g} <= diameter <= {d_lo:.6g} [m] (the base "
-                             f"diameters of a {V:.3g} m^3 drop with theta in [{lo}, {hi}] deg)")
-    f = lambda th: math.log(diam(th) / D)  # noqa: E731  decreasing in theta
-    # safeguarded secant from the cap's angle (gravity widens the base, so the answer is larger)
-    blo, bhi = lo, hi                         # f(blo) > 0 > f(bhi)
-    t0_ = min(max(theta, lo + 0.1), hi - 0.1)
-    t1_ = min(max(t0_ * 1.02, lo + 0.2), hi - 0.05)
-    f0, f1 = f(t0_), f(t1_)
-    slope = math.nan
-    for _ in range(60):
-        for t_, f_ in ((t0_, f0), (t1_, f1)):
-            if f_ > 0:
-                blo = max(blo, t_)
-            else:
-                bhi = min(bhi, t_)
-        if f1 == f0 or t1_ == t0_:
-            break
-        slope = (f1 - f0) / (t1_ - t0_)
-        tn = t1_ - f1 / slope
-        if not blo < tn < bhi:
-            tn = 0.5 * (blo + bhi)
-        if abs(tn - t1_) <= tol * 1e-2 * tn:
-            t1_ = tn
-            break
-        t0_, f0 = t1_, f1
-        t1_, f1 = tn, f(tn)
-    else:
-        raise ConvergenceError("inverse: secant on theta did not converge", count[0],
-                               abs(f1), {"theta_deg": t1_, "diameter": D})
-    theta = t1_
-    # d(theta)/dD from the last secant slope d(ln D)/d(theta) (~1e-5 relative: the secant
-    # pair is ~0.02 theta apart at worst; tests/wetting/test_inverse.py checks 1e-4)
-    dth_dD = 1.0 / (slope * D) if math.isfinite(slope) and slope != 0 else math.nan
-    if not math.isfinite(dth_dD):
-        h = max(theta * 1e-5, 1e-7)
-        dth_dD = 2 * h / (diam(theta + h) - diam(theta - h))
-    err = max(tol * 1e-2, fwd_tol * abs(D * dth_dD) / theta)
-    return FootprintResult(theta, _young(gsv, gamma, theta), dth_dD, D, "axisym", err <= tol,
-                           count[0], err, time.perf_counter() - t0)
-
-
-def _young(gsv, gamma, theta):
-    if gsv is None:
-        return None
-    gsl = gsv - gamma * math.cos(math.radians(theta))
-    if gsl < 0:
-        import warnings
-
-        from ..errors import MixwetWarning
-
-        warnings.warn(f"Young's equation gives gamma_sl = {gsl:.4g} N/m < 0: the footprint's "
-                      f"angle ({theta:.4g} deg) and gamma_sv = {gsv:.4g} N/m are inconsistent "
-                      "(the liquid wets better than that substrate energy allows)",
-                      MixwetWarning, stacklevel=3)
-    return gsl
+    return flat_angle_from_footprint(volume=volume, surface_tension=surface_tension,
+                                     diameter=diameter, contact_area=contact_area,
+                                     density=density, gravity=gravity, gamma_sv=gamma_sv, tol=tol)

@@ -531,7 +531,7 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     near = below if abs(below.theta - theta) <= abs(above.theta - theta) else above
     for msg in near.warnings:
         warnings.warn(msg, MixwetWarning, stacklevel=3)
-    from .inverse import _young
+    from .inverse_flat import _young
 
     return PatternedFootprintResult(
         contact_angle=float(theta), gamma_sl=_young(gsv, gamma, theta),
@@ -592,12 +592,12 @@ def _start(meas, sub, V, gamma, rho, g, lo, hi):
     (grooves) or Cassie (stripes); with both diameters the mean of that and the reading of
     D_par (a drop elongated along the pattern reads too steep from its area, too flat from
     its length: on the CD's grooves at theta_Y = 60 deg, 82 and 42 deg)."""
-    from .inverse import contact_angle_from_footprint
+    from .inverse_flat import flat_angle_from_footprint
 
     def reading(D):
         try:
-            th_a = contact_angle_from_footprint(volume=V, surface_tension=gamma, diameter=D,
-                                                density=rho, gravity=g, tol=1e-6).contact_angle
+            th_a = flat_angle_from_footprint(volume=V, surface_tension=gamma, diameter=D,
+                                             density=rho, gravity=g, tol=1e-6).contact_angle
         except InputError:
             th_a = 0.5 * (lo + hi)
         ca = math.cos(math.radians(th_a))

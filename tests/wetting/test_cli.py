@@ -148,13 +148,14 @@ def test_angle_grooved_round_trip_json(capsys):
     # through the catalogue's override syntax; the reference is the forward solve at 60 deg
     import warnings
 
-    from mixwet import load_substrate, solve
+    from mixwet import solve
+    from mixwet.scenes import substrate_geometry
 
     spec = "dvd-polycarbonate:pitch=250um,depth=12.5um"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         f = solve(Scene(9e-9, 0.0219, 60.0, density=785.0,
-                        substrate=load_substrate(spec).geometry))
+                        substrate=substrate_geometry(spec)))
     rc, d = _json(capsys, ["angle", "--diameter-parallel", repr(f.base_diameter_parallel),
                            "--diameter-perpendicular", repr(f.base_diameter_perpendicular),
                            *_SEED, "--substrate", spec, "--format", "json"])

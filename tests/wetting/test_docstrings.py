@@ -6,9 +6,10 @@ import re
 import pytest
 
 from mixwet import units
-from mixwet.wetting import axisym, cap, inverse, inverse_patterned, solve
+from mixwet.wetting import axisym, cap, inverse, inverse_flat, inverse_patterned, solve
 
-FUNCS = [f for m in (cap, axisym, solve, inverse, inverse_patterned, units) for n in m.__all__
+FUNCS = [f for m in (cap, axisym, solve, inverse, inverse_flat, inverse_patterned, units)
+         for n in m.__all__
          if inspect.isfunction(f := getattr(m, n))]
 
 

@@ -13,13 +13,14 @@ import pytest
 
 from mixwet import Scene, load_substrate, solve
 from mixwet.errors import ConvergenceError, InputError, MixwetWarning
+from mixwet.scenes import substrate_geometry
 from mixwet.wetting.inverse import PatternedFootprintResult, contact_angle_from_footprint
 from mixwet.wetting.inverse_patterned import theta_domain
 from mixwet.wetting.substrate import Grooved, Striped
 
 # the seed's drop: 9 uL, ethanol-like liquid (gamma 0.0219 N/m, rho 785 kg/m^3)
 V, GAMMA, RHO = 9e-9, 0.0219, 785.0
-CD = load_substrate("grooved-polycarbonate").geometry   # rectangular, pitch 1.6 um: effective model
+CD = substrate_geometry("grooved-polycarbonate")   # rectangular, pitch 1.6 um: effective model
 # sinusoid with ~18 grooves under the drop: the explicit groove model (about 1 s per solve)
 SINE = Grooved(pitch=250e-6, depth=12.5e-6)
 
@@ -117,9 +118,9 @@ def test_plain_diameter_refused_on_grooves():
                                      diameter=5.2e-3, substrate=CD)
 
 
-def test_catalogue_substrate_object_is_accepted():
-    # the Substrate of load_substrate carries its geometry; still refuses a plain diameter
-    with pytest.raises(InputError, match="breaks axial symmetry"):
+def test_catalogue_substrate_object_is_refused_with_a_pointer():
+    # the property layer's Substrate is not a geometry: the wetting layer does not read it
+    with pytest.raises(InputError, match="substrate_geometry"):
         contact_angle_from_footprint(volume=V, surface_tension=GAMMA, diameter=5.2e-3,
                                      substrate=load_substrate("grooved-polycarbonate"))
 
