@@ -140,7 +140,9 @@ class PatternedFootprintResult:
     tier : str
         ``"mesh"``.
     converged : bool
-        True if the root met its tolerance and every check passed.
+        True if the root met its tolerance and the forward solves at its final bracket met
+        theirs (a forward solve that misses ``tol`` is used with its larger error estimate,
+        which ``contact_angle_error`` then carries, and makes this False).
     iterations : int
         Forward (mesh) solves used.
     forward_tol : float
@@ -242,10 +244,11 @@ def _regime(r) -> str:
 
 
 class _Sample:
-    __slots__ = ("theta", "values", "sigma", "err", "regime", "warnings")
+    __slots__ = ("theta", "values", "sigma", "err", "regime", "warnings", "converged")
 
     def __init__(self, theta, r, q, caught):
         self.theta = theta
+        self.converged = bool(r.converged)
         self.values = {k: float(getattr(r, f)) for k, f in _FIELD.items()}
         self.err = float(r.error_estimate)
         v = self.values
@@ -378,10 +381,13 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
                         f"deg failed ({e})", len(cache), e.residual,
                         {"theta_deg": theta, "samples": _rows(cache)})
                     raise bad[theta] from e
-            if r.spreads or not r.converged:
+            if r.spreads:
                 raise ConvergenceError(f"patterned inverse: the forward solve at theta_Y = "
-                                       f"{theta:.6g} deg {'spreads' if r.spreads else 'did not converge'}",
-                                       len(cache), r.error_estimate, {"theta_deg": theta})
+                                       f"{theta:.6g} deg spreads", len(cache),
+                                       r.error_estimate, {"theta_deg": theta})
+            # a solve that misses tol (converged=False) still carries its honest error
+            # estimate, which the resolution sigma propagates; the answer is converged only
+            # if the solves at its final bracket are
             cache[theta] = _Sample(theta, r, q, caught)
         return cache[theta]
 
@@ -545,7 +551,8 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         contact_area=meas.get("contact_area"), fitted=fitted, angle_from=angle_from,
         gain={k: float(v) for k, v in gain.items()},
         misfit=float(chi2), misfit_dof=len(meas) - 1, at_jump=jump, regime=regime, tier="mesh",
-        converged=True, iterations=len(cache), forward_tol=ftol,
+        converged=bool(below.converged and above.converged), iterations=len(cache),
+        forward_tol=ftol,
         wall_time=time.perf_counter() - t0, samples=_rows(cache))
 
 

@@ -42,7 +42,9 @@ def _round_trip(theta, sub, **kw):
     f = _forward(theta, sub)
     r = _inverse(sub, diameter_parallel=f.base_diameter_parallel,
                  diameter_perpendicular=f.base_diameter_perpendicular, gamma_sv=0.04, **kw)
-    assert isinstance(r, PatternedFootprintResult) and r.tier == "mesh" and r.converged
+    assert isinstance(r, PatternedFootprintResult) and r.tier == "mesh"
+    # converged unless the forward model itself misses tol there (then it says so)
+    assert r.converged or not f.converged
     assert 0 < r.contact_angle_error < 10.0
     # the combined estimate (forward error and width quantisation through the
     # sensitivities, plus the root's bracket) covers the true error
