@@ -42,6 +42,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from .._validate import output_path
 from ..errors import InputError, MixwetWarning
 
 __all__ = ["Checkpoint", "canonical", "digest", "writable_file", "atomic_write"]
@@ -115,15 +116,7 @@ def writable_file(name: str, path) -> Path:
     >>> writable_file("--out", pathlib.Path(d) / "new" / "table.csv").parent.is_dir()
     True
     """
-    p = Path(path)
-    if p.is_dir():
-        raise InputError(name, str(path), f"a file name ({p} is an existing directory)")
-    for parent in p.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                raise InputError(name, str(path), "a path whose folders can be created "
-                                 f"({parent} is a file, not a directory)")
-            break
+    p = output_path(name, path)
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".probe", dir=p.parent)
