@@ -1,8 +1,18 @@
 """Mesh-tier benchmark against Surface Evolver, both measured in this one run.
 
-Run (one command, about two minutes on 2 cores):
+Run (one command, about three minutes on 2 cores):
 
     python benchmarks/bench_mesh.py --out bench-report/mesh
+
+Two views of the same codes:
+
+* the user's path (the headline): ``solve(scene, method="mesh", tol=tol)`` as a user calls
+  it, for tol 1e-3, 1e-4, 1e-5, whatever resolution mixwet's own error estimate then picks;
+  its wall time, its true error against the reference, its own error estimate and converged
+  flag, against Evolver's cheapest run (of those below, same run) whose true error is
+  within the same tol (``user_path.csv``);
+* the oracle (cost per accuracy): for each code the cheapest of a fixed set of resolutions
+  whose true error meets the level, a choice made with hindsight of the error.
 
 Scenes (V = 1, gamma = 1, theta = 60 deg): rho g / gamma = 0 (exact spherical cap) and 1
 (axisymmetric Young-Laplace reference of ../shared/reference/surface-evolver.md), and a
@@ -10,7 +20,7 @@ chemically striped substrate exported by mixwet as an Evolver datafile (one 50 d
 of width 1 centred under the drop, period 3, edges smoothed over 0.3: see STRIPED below for
 why this scene), with its base diameters parallel and perpendicular to the stripes.
 
-Timing: mixwet's ``solve_mesh`` is timed inside this process (perf_counter around the
+Timing of the oracle view: mixwet's ``solve_mesh`` is timed inside this process (perf_counter around the
 call, after one warm-up call so scipy's import is not counted); Evolver by its own
 ``clock`` inside its command file (process start not counted). Both best of ``--repeat`` (on the flat scenes the repeats of the two codes are interleaved).
 For each accuracy level 1e-3, 1e-4, 1e-5 the report gives the cheapest run of each that
@@ -23,7 +33,16 @@ quadratic runs (observed order), checked against the Richardson limit of mixwet'
 finest extrapolated runs; both limits, their distance and the runs that serve only them
 are in the report.
 
-Writes ``mesh_runs.csv``, ``ratios.csv``, ``striped.csv``, ``striped_ratios.csv``,
+User's path timing: perf_counter around ``solve`` in this process, best of
+``--user-repeat`` calls, after one untimed ``solve`` of each scene at the loosest tol (so
+imports and mixwet's topology cache are warm, as in a user's session after the first call);
+on the flat scenes these calls are interleaved with the Evolver repeats. Its true error is
+the larger relative error of base radius and height against the references of
+../shared/reference/surface-evolver.md (striped: of the two base diameters against the
+Richardson reference, plus that reference's uncertainty), the same measure for Evolver's
+runs; "within tol" means that error is at most tol.
+
+Writes ``user_path.csv``, ``mesh_runs.csv``, ``ratios.csv``, ``striped.csv``, ``striped_ratios.csv``,
 ``striped_reference.json``, ``summary.md``, ``time_vs_error.png`` and
 ``striped_time_vs_error.png`` (if matplotlib is installed) to ``--out``.
 """
@@ -49,11 +68,14 @@ sys.path.insert(0, str(ROOT))
 from mixwet.io.evolver import contact_line_extents, line_edges_command, write_fe  # noqa: E402
 from mixwet.wetting.mesh import solve_mesh  # noqa: E402
 from mixwet.wetting.scene import Scene  # noqa: E402
+from mixwet.wetting.solve import solve  # noqa: E402
 from mixwet.wetting.substrate import Striped  # noqa: E402
 
 MOUND = Path("/usr/share/doc/evolver/examples/mound.fe")
 # base radius references, surface-evolver.md: exact cap (c = 0), axisymmetric shooting (c = 1)
 A_REF = {0.0: 0.9974575453, 1.0: 1.0252405886}
+# apex heights, same sources (surface-evolver.md, exact cap and axisymmetric tables)
+H_REF = {0.0: 0.5758823823, 1.0: 0.5349699114}
 LEVELS = (1e-3, 1e-4, 1e-5)
 SE_RUNS = [("linear", k) for k in (2, 3, 4, 5)] + [("quadratic", k) for k in (1, 2, 3, 4)]
 MIX_RINGS = (4, 6, 8, 10, 12, 14, 16, 20, 24, 32)
@@ -100,25 +122,49 @@ def best_of(f, repeat):
     return best, out
 
 
-def bench_flat(repeat: int, have_se: bool):
+def _user_solve(scene, tol, **options):
+    """One timed call of what a user calls: ``solve(scene, method="mesh", tol=tol)`` [s]."""
+    t = time.perf_counter()
+    r = solve(scene, method="mesh", tol=tol, **options)
+    return time.perf_counter() - t, r
+
+
+def flat_scene(c: float) -> Scene:
+    """The flat benchmark drop: V = 1, gamma = 1, theta = 60 deg, rho g / gamma = c."""
+    return Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0, density=c, gravity=1.0)
+
+
+def bench_flat(repeat: int, have_se: bool, user_tols=LEVELS, user_repeat: int = 3):
     """Both codes on the flat scenes, best of ``repeat``. The repeats are interleaved (one
     pass of every mixwet run and every Evolver run, ``repeat`` times), so a slow spell of
-    the shared machine falls on both codes alike rather than on whichever ran then."""
-    solve_mesh(Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0), rings=4)  # warm-up
+    the shared machine falls on both codes alike rather than on whichever ran then. The
+    user's-path solves (``user_tols``) run in the first ``user_repeat`` passes.
+
+    Returns (oracle rows, user's-path results {(c, tol): (best seconds, DropResult)})."""
+    solve_mesh(flat_scene(0.0), rings=4)  # warm-up
+    for c in A_REF:
+        if user_tols:
+            solve(flat_scene(c), method="mesh", tol=max(user_tols))   # warm-up of the user's path
     best: dict = {}
 
     def keep(key, seconds, out):
         if key not in best or seconds < best[key][0]:
             best[key] = (seconds, out)
 
+    user: dict = {}
     with tempfile.TemporaryDirectory() as d:
-        for _ in range(repeat):
+        for i in range(max(repeat, user_repeat if user_tols else 0)):
             for c in A_REF:
-                scene = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0, density=c,
-                              gravity=1.0)
-                for n in MIX_RINGS:
-                    keep((c, "mixwet", n), *best_of(lambda s=scene, n=n: solve_mesh(s, rings=n), 1))
-                if have_se:
+                scene = flat_scene(c)
+                if i < repeat:
+                    for n in MIX_RINGS:
+                        keep((c, "mixwet", n), *best_of(lambda s=scene, n=n: solve_mesh(s, rings=n), 1))
+                if i < user_repeat:
+                    for tol in user_tols:
+                        t, r = _user_solve(scene, tol)
+                        if (c, tol) not in user or t < user[(c, tol)][0]:
+                            user[(c, tol)] = (t, r)
+                if have_se and i < repeat:
                     for model, lev in SE_RUNS:
                         o = evolver_mound(c, model, lev, Path(d))
                         keep((c, "evolver", (model, lev)), o["clock"], o)
@@ -128,13 +174,13 @@ def bench_flat(repeat: int, have_se: bool):
             t, r = best[(c, "mixwet", n)]
             rows.append(dict(c=c, code="mixwet", mode=f"extrapolated n={n}", vertices=sum(r.extra["vertices"]),
                              finest_vertices=r.extra["vertices"][-1], error=abs(r.base_radius / aref - 1),
-                             estimate=r.error_estimate, seconds=t))
+                             height_error=abs(r.height / H_REF[c] - 1), estimate=r.error_estimate, seconds=t))
         for model, lev in (SE_RUNS if have_se else []):
             t, o = best[(c, "evolver", (model, lev))]
             rows.append(dict(c=c, code="evolver", mode=f"{model} r{lev}", vertices=o["vertices"],
                              finest_vertices=o["vertices"], error=abs(o["base_radius"] / aref - 1),
-                             estimate=math.nan, seconds=t))
-    return rows
+                             height_error=abs(o["height"] / H_REF[c] - 1), estimate=math.nan, seconds=t))
+    return rows, user
 
 
 def ratios(rows):
@@ -349,6 +395,97 @@ def striped_ratios(rows, ref):
     return out
 
 
+def bench_user_striped(tols, repeat: int):
+    """The user's path on the striped scene: ``solve(STRIPED, method="mesh", tol=tol,
+    delta=DELTA)`` (the smoothing width is part of the scene Evolver is given), best of
+    ``repeat`` after one untimed warm-up solve. Returns {tol: (best seconds, DropResult)}."""
+    out: dict = {}
+    if not tols:
+        return out
+    solve(STRIPED, method="mesh", tol=max(tols), delta=DELTA)   # warm-up
+    for _ in range(repeat):
+        for tol in tols:
+            t, r = _user_solve(STRIPED, tol, delta=DELTA)
+            if tol not in out or t < out[tol][0]:
+                out[tol] = (t, r)
+    return out
+
+
+def _cheapest_within(runs, tol, err):
+    """The fastest of ``runs`` whose true error ``err(run)`` is at most ``tol``, or None."""
+    ok = [r for r in runs if err(r) <= tol]
+    return min(ok, key=lambda r: r["seconds"]) if ok else None
+
+
+def user_path_rows(flat_user, flat_rows, st_user, st_rows, st_ref, repeat: int):
+    """The user's-path table: one row per scene and tol, mixwet's ``solve`` against
+    Evolver's cheapest run of this run whose true error (same measure) is within tol.
+
+    Flat scenes: error = max relative error of base radius and height against the exact
+    cap / axisymmetric reference. Striped: max relative error of the two base diameters
+    against the Richardson reference plus that reference's own uncertainty (both codes)."""
+    out = []
+
+    def row(scene, tol, t, r, base_err, h_err, unc, peer):
+        err = max(base_err, h_err if h_err == h_err else 0.0) + unc
+        return dict(scene=scene, tol=tol, mixwet_s=t, repeats=repeat, error=err, base_error=base_err,
+                    height_error=h_err, reference_uncertainty=unc, estimate=r.error_estimate,
+                    error_over_estimate=err / r.error_estimate if r.error_estimate > 0 else math.nan,
+                    converged=bool(r.converged), within_tol=bool(err <= tol),
+                    vertices="/".join(str(v) for v in r.extra.get("vertices", [])),
+                    evolver_mode=peer["mode"] if peer else "not reached",
+                    evolver_s=peer["seconds"] if peer else math.nan,
+                    evolver_error=peer["user_error"] if peer else math.nan,
+                    ratio=t / peer["seconds"] if peer else math.nan)
+
+    for c in A_REF:
+        se = [dict(r, user_error=max(r["error"], r["height_error"])) for r in flat_rows
+              if r["code"] == "evolver" and r["c"] == c]
+        for tol in sorted({k[1] for k in flat_user if k[0] == c}, reverse=True):
+            t, r = flat_user[(c, tol)]
+            peer = _cheapest_within(se, tol, lambda x: x["user_error"])
+            out.append(row(f"flat, rho g/gamma = {c:g}", tol, t, r, abs(r.base_radius / A_REF[c] - 1),
+                           abs(r.height / H_REF[c] - 1), 0.0, peer))
+    if st_user:
+        unc = st_ref["uncertainty"]
+        se = [dict(r, user_error=r["error"] + unc) for r in st_rows
+              if r["code"] == "evolver" and not r["reference_only"]]
+        for tol in sorted(st_user, reverse=True):
+            t, r = st_user[tol]
+            err = max(abs(r.base_diameter_parallel / st_ref["d_parallel"] - 1),
+                      abs(r.base_diameter_perpendicular / st_ref["d_perpendicular"] - 1))
+            peer = _cheapest_within(se, tol, lambda x: x["user_error"])
+            out.append(row("striped", tol, t, r, err, math.nan, unc, peer))
+    return out
+
+
+def user_path_summary(rows, have_se):
+    """Markdown lines of the user's-path section."""
+    rep = rows[0]["repeats"] if rows else 0
+    L = ["## The user's path: `solve(scene, method=\"mesh\", tol)` against Evolver's cheapest run within tol", "",
+         f"mixwet: wall time of `solve` in this process, best of {rep} call(s), imports and caches warm (one "
+         "untimed solve of the scene first), at whatever resolution its own error estimate chooses. True error: "
+         "the larger relative error of base radius and height (flat, against the exact cap or the axisymmetric "
+         "reference) or of the two base diameters plus the reference's uncertainty (striped, against the "
+         "Richardson reference of its section). Evolver: its cheapest run in this benchmark whose true error, "
+         "the same measure, is within tol; its own `clock`"
+         + ("." if have_se else " (Evolver not installed: no peer)."), "",
+         "| scene | tol | mixwet s | true error | base err | height err | estimate | true/estimate | converged | "
+         "within tol | vertices per level | Evolver run | Evolver error | Evolver s | ratio |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        L.append(f"| {r['scene']} | {r['tol']:.0e} | {r['mixwet_s']:.3g} | {r['error']:.1e} | {r['base_error']:.1e} | "
+                 f"{_g(r['height_error'], '{:.1e}')} | {r['estimate']:.1e} | {_g(r['error_over_estimate'], '{:.2f}')} | "
+                 f"{r['converged']} | {'yes' if r['within_tol'] else '**no**'} | {r['vertices']} | "
+                 f"{r['evolver_mode']} | {_g(r['evolver_error'], '{:.1e}')} | {_g(r['evolver_s'], '{:.3g}')} | "
+                 f"{_g(r['ratio'], '{:.2f}')} |")
+    if rows:
+        L += ["", f"True error within tol every time: {'yes' if all(r['within_tol'] for r in rows) else '**no**'}; "
+              f"time ratio mixwet / Evolver at most 1 every time: "
+              f"{'yes' if all(r['ratio'] <= 1 for r in rows) else '**no**'}."]
+    return L
+
+
 def _g(v, fmt):
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(v)
 
@@ -411,24 +548,33 @@ def _csv(path, rows):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="bench-report/mesh")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3, help="best of this many runs (oracle view, Evolver)")
+    ap.add_argument("--user-repeat", type=int, default=3, help="best of this many solve(tol) calls")
+    ap.add_argument("--user-tols", default="1e-3,1e-4,1e-5",
+                    help="tolerances of the user's path, comma-separated ('' for none)")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
+    tols = tuple(float(t) for t in a.user_tols.split(",") if t.strip())
     have_se = shutil.which("evolver") is not None and MOUND.exists()
-    rows = bench_flat(a.repeat, have_se)
+    rows, flat_user = bench_flat(a.repeat, have_se, tols, a.user_repeat)
     rat = ratios(rows)
     exps = exponents(rows)
     st, st_ref = bench_striped(a.repeat, have_se)
     st_rat = striped_ratios(st, st_ref)
+    user = user_path_rows(flat_user, rows, bench_user_striped(tols, a.user_repeat), st, st_ref, a.user_repeat)
+    _csv(out / "user_path.csv", user)
     _csv(out / "mesh_runs.csv", rows)
     _csv(out / "ratios.csv", rat)
     _csv(out / "striped.csv", st)
     _csv(out / "striped_ratios.csv", st_rat)
     (out / "striped_reference.json").write_text(json.dumps(dict(st_ref, scene=STRIPED_LABEL), indent=1) + "\n")
-    L = ["# Mesh tier vs Surface Evolver (one run)", "",
-         f"Evolver available: {have_se}. Times: mixwet perf_counter in-process, Evolver `clock`; "
-         f"best of {a.repeat}.", "",
+    L = ["# Mesh tier vs Surface Evolver (one run)", "", f"Evolver available: {have_se}.", ""]
+    L += user_path_summary(user, have_se)
+    L += ["", "## Oracle view: cost per accuracy", "",
+         "Each code's cheapest run of a fixed set of resolutions whose true base-radius error meets the level "
+         "(chosen with hindsight of the true error, which a user does not have). "
+         f"Times: mixwet `solve_mesh(rings=n)` perf_counter in-process, Evolver `clock`; best of {a.repeat}.", "",
          "| rho g/gamma | error level | mixwet run | mixwet s | Evolver best run | Evolver s | ratio |",
          "|---|---|---|---|---|---|---|"]
     for r in rat:
@@ -436,11 +582,11 @@ def main(argv=None):
                  f"{r['evolver_mode']} | {r['evolver_s']:.3g} | {r['ratio']:.2f} |")
     L += ["", "Cost exponent (time ~ vertices^p, finest level >= 700 vertices; Evolver quadratic):", ""]
     L += [f"* {k}: p = {v:.2f}" for k, v in exps.items()]
-    L += ["", "## All runs", "", "| rho g/gamma | code | run | vertices (all levels) | rel. error a | estimate | s |",
-          "|---|---|---|---|---|---|---|"]
+    L += ["", "## All runs", "", "| rho g/gamma | code | run | vertices (all levels) | rel. error a | rel. error h | "
+          "estimate | s |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         L.append(f"| {r['c']:g} | {r['code']} | {r['mode']} | {r['vertices']} | {r['error']:.2e} | "
-                 f"{r['estimate']:.1e} | {r['seconds']:.4f} |")
+                 f"{r['height_error']:.2e} | {r['estimate']:.1e} | {r['seconds']:.4f} |")
     L += striped_summary(st, st_ref, st_rat)
     (out / "summary.md").write_text("\n".join(L) + "\n")
     try:

@@ -44,6 +44,9 @@ def render(h: dict) -> str:
          "versions, every table and plot, is `benchmarks/report/report.md` (and the docs' benchmark page).", ""]
     if h.get("failed_steps"):
         L += [f"Steps that failed in this run: {', '.join(h['failed_steps'])}.", ""]
+    up = h.get("mesh_user_path")    # absent from reports made before it existed
+    if up:
+        L += _user_path(up)
     if "properties" in h:
         by_peer: dict = {}
         for r in h["properties"]:
@@ -61,7 +64,10 @@ def render(h: dict) -> str:
                  f"to {h['axisym'][-1]['tol']:.0e} {'met on every scene' if ok else 'NOT met on every scene'}.")
     if "mesh_vs_evolver" in h:
         rs = h["mesh_vs_evolver"]
-        L.append("* Mesh tier against Surface Evolver at equal error (time ratio, < 1: mixwet faster): "
+        L.append(("* Second view, cost per accuracy (each code's cheapest run of a fixed set of resolutions "
+                  "whose true error meets the level, picked with hindsight of that error, which no user has). "
+                  if up else "* ") +
+                 "Mesh tier against Surface Evolver at equal error (time ratio, < 1: mixwet faster): "
                  f"flat {_range([r['ratio_mixwet_over_evolver'] for r in rs])} at base-radius errors "
                  f"{max(r['level'] for r in rs):.0e} to {min(r['level'] for r in rs):.0e}, with and without gravity.")
         st = h.get("mesh_vs_evolver_striped")    # absent from reports made before it existed
@@ -97,6 +103,37 @@ def render(h: dict) -> str:
                  + ".")
     L.append(END)
     return "\n".join(L)
+
+
+def _user_path(up: dict) -> list[str]:
+    """The headline table: the mesh tier as users call it against Evolver's cheapest run
+    within the same tol."""
+    rows = up["rows"]
+    rep = _range([r["repeats"] for r in rows], "{:d}") if rows else "-"
+    L = ["**The mesh tier as users call it.** `solve(scene, method=\"mesh\", tol=tol)` at the resolution "
+         f"its own error estimate picks (wall time, best of {rep} warm calls) against Surface Evolver's "
+         "cheapest run whose true error is within the same tol, measured in the same run (Evolver's own "
+         "clock). Scenes V = 1, gamma = 1, theta = 60 deg: flat without and with gravity (rho g/gamma = 1), "
+         "and the striped scene of the second view below. True error: the larger relative error of base "
+         "radius and height (flat) or of the two base diameters (striped) against the reference.", "",
+         "| scene | tol | mixwet [s] | true error | its estimate | converged | Evolver run | Evolver [s] | "
+         "ratio |", "|---|---|---|---|---|---|---|---|---|"]
+
+    def g(v, fmt):
+        return "-" if v is None else fmt.format(v)
+
+    for r in rows:
+        L.append(f"| {r['scene']} | {r['tol']:.0e} | {r['mixwet_s']:.3g} | {r['error']:.1e}"
+                 f"{'' if r['within_tol'] else ' (over tol)'} | {r['estimate']:.1e} | "
+                 f"{'yes' if r['converged'] else 'no'} | {r['evolver']} | {g(r['evolver_s'], '{:.3g}')} | "
+                 f"{g(r['ratio_mixwet_over_evolver'], '{:.2f}')} |")
+    ratios = [r["ratio_mixwet_over_evolver"] for r in rows if r["ratio_mixwet_over_evolver"] is not None]
+    L += ["", f"True error within tol every time: {'yes' if up['all_within_tol'] else 'no'}. Time ratio "
+          "mixwet / Evolver (< 1: mixwet faster): "
+          + (f"{_range(ratios)}" if ratios else "no Evolver peer in this run")
+          + (f"; tol not reached by any Evolver run in {len(rows) - len(ratios)} case(s)"
+             if ratios and len(ratios) < len(rows) else "") + ".", ""]
+    return L
 
 
 def splice(readme: str, section: str) -> str:

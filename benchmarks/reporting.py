@@ -72,7 +72,8 @@ def _h_mesh(res):
     m = res.get("mesh", {})
     if "ratios" not in m:
         return {}
-    return {"mesh_vs_evolver": [{"rho_g_over_gamma": r["c"], "level": r["level"], "mixwet": r["mixwet_mode"],
+    return {**_h_user_path(m),
+            "mesh_vs_evolver": [{"rho_g_over_gamma": r["c"], "level": r["level"], "mixwet": r["mixwet_mode"],
                                  "evolver": r["evolver_mode"], "ratio_mixwet_over_evolver": r["ratio"]}
                                 for r in m["ratios"]],
             "mesh_cost_exponents": m["exponents"], **_h_striped(m)}
@@ -81,6 +82,31 @@ def _h_mesh(res):
 def _num(v):
     """A finite float, or None (JSON has no NaN): a level one code did not reach."""
     return v if isinstance(v, float) and v == v else None
+
+
+def _bool(v) -> bool:
+    """A flag as bool, also from its CSV text ('True' / 'False')."""
+    return v if isinstance(v, bool) else str(v) == "True"
+
+
+def _h_user_path(m):
+    """The user's path, ``solve(scene, method="mesh", tol)`` against Evolver's cheapest run
+    within tol (absent in reports from before it existed)."""
+    if "user_path" not in m:
+        return {}
+    rows = [{"scene": r["scene"], "tol": r["tol"], "mixwet_s": r["mixwet_s"], "repeats": int(r["repeats"]),
+             "error": r["error"], "base_error": r["base_error"], "height_error": _num(r["height_error"]),
+             "reference_uncertainty": r["reference_uncertainty"], "estimate": r["estimate"],
+             "converged": _bool(r["converged"]), "within_tol": _bool(r["within_tol"]),
+             "vertices": str(int(r["vertices"])) if isinstance(r["vertices"], float) else str(r["vertices"]),
+             "evolver": r["evolver_mode"], "evolver_s": _num(r["evolver_s"]),
+             "evolver_error": _num(r["evolver_error"]), "ratio_mixwet_over_evolver": _num(r["ratio"])}
+            for r in m["user_path"]]
+    ratios = [r["ratio_mixwet_over_evolver"] for r in rows]
+    return {"mesh_user_path": {
+        "rows": rows, "all_within_tol": all(r["within_tol"] for r in rows),
+        "all_converged": all(r["converged"] for r in rows),
+        "max_ratio": max(ratios) if ratios and None not in ratios else None}}
 
 
 def _h_striped(m):
@@ -167,6 +193,8 @@ def write_report(out, res: dict) -> Path:
          *([f"CPU extensions: {' '.join(mc['cpu_flags']) or 'unknown'}; BLAS: {'; '.join(mc['blas'])}.", ""]
            if "blas" in mc else []),
          "Versions: " + ", ".join(f"{k} {val or 'not installed'}" for k, val in v.items()) + ".", ""]
+    if res.get("only"):
+        L += [f"A partial run (`--only {','.join(res['only'])}`): the other sections are empty.", ""]
     if res["errors"]:
         L += ["**Steps that failed in this run:**", ""] + [f"* {k}: {e}" for k, e in res["errors"].items()] + [""]
     L += ["Contents: [property layer](#property-layer-against-thermo), "
@@ -193,17 +221,20 @@ def write_report(out, res: dict) -> Path:
     L += ["## Mesh tier", ""]
     m = res.get("mesh", {})
     if "ratios" in m:
-        L += [f"`benchmarks/bench_mesh.py {m['args']}` ({m['seconds']:.0f} s). Error of the base radius against "
-              "the exact cap (rho g/gamma = 0) and the axisymmetric reference (rho g/gamma = 1); on the "
-              "striped scene, of the base diameters against the Richardson limit named in its section; "
-              "Surface Evolver timed by its own clock in the same run.", "",
+        L += [f"`benchmarks/bench_mesh.py {m['args']}` ({m['seconds']:.0f} s). Error of the base radius (and "
+              "height) against the exact cap (rho g/gamma = 0) and the axisymmetric reference (rho g/gamma = 1); "
+              "on the striped scene, of the base diameters against the Richardson limit named in its section; "
+              "Surface Evolver timed by its own clock in the same run. Two views: the user's path (the "
+              "headline) times `solve(scene, method=\"mesh\", tol)` at the resolution mixwet's own error "
+              "estimate picks, against Evolver's cheapest run within the same tol; the oracle view gives each "
+              "code's cheapest run at each error level, chosen with hindsight of the true error.", "",
+              _section(out, "mesh"), "",
               "Cost growth with vertex count (slope of log time against log vertices, runs with >= 700 "
               "vertices, recomputed here from `mesh/mesh_runs.csv`):", ""]
         L += [f"* {k}: time ~ vertices^{p:.2f}" for k, p in m["exponents"].items()]
         L += ["", "![mesh cost](mesh_cost.png) ![mesh time vs error](mesh/time_vs_error.png)"
               + (" ![striped time vs error](mesh/striped_time_vs_error.png)"
-                 if (out / "mesh" / "striped_time_vs_error.png").exists() else ""), "",
-              _section(out, "mesh"), ""]
+                 if (out / "mesh" / "striped_time_vs_error.png").exists() else ""), ""]
     L += ["## Every tier on the same scene", ""]
     if "tiers" in h:
         L += ["1 uL, gamma = 0.072 N/m, rho = 1000 kg/m^3, theta = 60 deg; error (max over base diameter and "

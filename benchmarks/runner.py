@@ -43,7 +43,8 @@ def scripts_dir() -> Path:
     return HERE
 
 
-def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=print) -> Path:
+def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=print,
+              only: tuple[str, ...] | None = None) -> Path:
     """Run all benchmarks in one process group and write the report folder.
 
     Parameters
@@ -56,6 +57,8 @@ def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=pr
         Kill the whole process group after this many seconds [s].
     echo : callable
         Progress lines go here (``print`` by default).
+    only : tuple of str, optional
+        Run only these steps (names in ``STEPS``); the report then has only their sections.
 
     Returns
     -------
@@ -65,13 +68,16 @@ def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=pr
     Raises
     ------
     mixwet.errors.InputError
-        If ``out`` exists and is not a folder, or cannot be written.
+        If ``out`` exists and is not a folder, or cannot be written, or ``only`` names an
+        unknown step.
     mixwet.errors.MixwetError
         If the benchmark group failed or timed out.
     """
     out = Path(out)
+    only = _check_only(only)
     _check_out(out)
-    cmd = [sys.executable, str(HERE / "runner.py"), str(out)] + (["--quick"] if quick else [])
+    cmd = ([sys.executable, str(HERE / "runner.py"), str(out)] + (["--quick"] if quick else [])
+           + (["--only", ",".join(only)] if only else []))
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True, bufsize=1)
 
@@ -96,6 +102,16 @@ def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=pr
     if not report.exists():
         raise MixwetError(f"the benchmark group ended without writing {report}")
     return report
+
+
+def _check_only(only) -> tuple[str, ...] | None:
+    if only is None:
+        return None
+    names = tuple(only.split(",")) if isinstance(only, str) else tuple(only)
+    bad = [n for n in names if n not in STEPS]
+    if bad or not names:
+        raise InputError("--only", ",".join(names), f"comma-separated steps out of {', '.join(STEPS)}")
+    return names
 
 
 def _check_out(out: Path):
@@ -179,12 +195,16 @@ def _step_mesh(out: Path, quick: bool, res: dict):
     d = out / "mesh"
     d.mkdir(exist_ok=True)
     # best of 5 for both codes: Evolver's clock on its 182-vertex run varied 9.0-13.8 ms
-    # between full runs with best of 3
-    args = ["--out", str(d), "--repeat", "1" if quick else "5"]
+    # between full runs with best of 3. The user's path (solve(tol)): best of 3; --quick
+    # leaves out tol 1e-5 (6-10 s per call on the flat scenes and the striped one)
+    args = ["--out", str(d), "--repeat", "1" if quick else "5", "--user-repeat", "1" if quick else "3",
+            "--user-tols", "1e-3,1e-4" if quick else "1e-3,1e-4,1e-5"]
     rc, s = _sh([sys.executable, str(scripts_dir() / "bench_mesh.py"), *args], out / "logs" / "mesh.log")
     res["mesh"] = {"rc": rc, "seconds": s, "args": " ".join(args[2:])}
     if rc == 0:
         runs = _read_csv(d / "mesh_runs.csv")
+        if (d / "user_path.csv").exists():
+            res["mesh"]["user_path"] = _read_csv(d / "user_path.csv")
         res["mesh"]["ratios"] = _read_csv(d / "ratios.csv")
         if (d / "striped_ratios.csv").exists() and (d / "striped_reference.json").exists():
             res["mesh"]["striped_ratios"] = _read_csv(d / "striped_ratios.csv")
@@ -373,7 +393,7 @@ def _plot_mesh_cost(path, runs):
     plt.close(fig)
 
 
-def _child(out: Path, quick: bool) -> int:
+def _child(out: Path, quick: bool, only: tuple[str, ...] | None = None) -> int:
     from benchmarks.machine import machine_info, versions
     from benchmarks.reporting import write_report
 
@@ -386,6 +406,9 @@ def _child(out: Path, quick: bool) -> int:
                  "started_utc": time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()), "errors": {}}
     steps = [("properties", _step_properties), ("wetting", _step_wetting), ("mesh", _step_mesh),
              ("tiers", _step_tiers), ("cold_start", _step_cold), ("deviations", _step_deviations), ("stability", _step_stability)]
+    if only:
+        res["only"] = list(only)
+        steps = [s for s in steps if s[0] in only]
     for name, fn in steps:
         t = time.perf_counter()
         print(f"[{time.perf_counter() - t0:6.1f} s] {name} ...", flush=True)
@@ -405,13 +428,20 @@ def _child(out: Path, quick: bool) -> int:
 
 
 def _main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    quick = "--quick" in argv
-    args = [a for a in argv if a != "--quick"]
-    if len(args) != 1:
-        print("usage: python benchmarks/runner.py OUT [--quick]", file=sys.stderr)
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python benchmarks/runner.py", description="run the benchmarks in this "
+                                 "process (no process group of its own: use run_bench or `mixwet bench` for that)")
+    ap.add_argument("out", help="report folder")
+    ap.add_argument("--quick", action="store_true", help="small sizes: about a minute on 2 cores")
+    ap.add_argument("--only", default=None, help=f"comma-separated steps out of {','.join(STEPS)}")
+    a = ap.parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        only = _check_only(a.only)
+    except InputError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
-    return _child(Path(args[0]), quick)
+    return _child(Path(a.out), a.quick, only)
 
 
 if __name__ == "__main__":

@@ -24,6 +24,9 @@ def add_parser(subparsers):
     p.add_argument("--quick", action="store_true", help="small sizes: about a minute on 2 cores")
     p.add_argument("--timeout", default=None,
                    help="kill the whole benchmark process group after this many seconds")
+    p.add_argument("--only", default=None, metavar="STEPS",
+                   help="run only these comma-separated steps (properties, wetting, mesh, tiers, "
+                        "cold_start, deviations, stability)")
     p.set_defaults(func=run)
     return p
 
@@ -50,7 +53,7 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     try:
-        report = run_bench(args.out, quick=args.quick, timeout=timeout,
+        report = run_bench(args.out, quick=args.quick, timeout=timeout, only=args.only,
                            echo=lambda line: print(line, file=sys.stderr, flush=True))
     except InputError:
         raise
