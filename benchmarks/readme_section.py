@@ -111,7 +111,8 @@ def _user_path(up: dict) -> list[str]:
     rows = up["rows"]
     rep = _range([r["repeats"] for r in rows], "{:d}") if rows else "-"
     L = ["**The mesh tier as users call it.** `solve(scene, method=\"mesh\", tol=tol)` at the resolution "
-         f"its own error estimate picks (wall time, best of {rep} warm calls) against Surface Evolver's "
+         f"its own error estimate picks (wall time, {'one warm call' if rep == '1' else f'best of {rep} warm calls'}) "
+         "against Surface Evolver's "
          "cheapest run whose true error is within the same tol, measured in the same run (Evolver's own "
          "clock). Scenes V = 1, gamma = 1, theta = 60 deg: flat without and with gravity (rho g/gamma = 1), "
          "and the striped scene of the second view below. True error: the larger relative error of base "

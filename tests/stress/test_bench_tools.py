@@ -1,5 +1,6 @@
 """Tiny checks of the benchmark tooling: the process group dies on timeout, the report and the
-README section render from collected results, and --check catches drift."""
+README section render from collected results, --check catches drift, --only picks steps, and
+the mesh benchmark's user's-path table reaches the headline with its columns."""
 
 import importlib.util
 import json
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from mixwet.errors import MixwetError
+from mixwet.errors import InputError, MixwetError
 
 # the benchmark runner and report live in the repository's benchmarks/ folder, not the package
 REPO = Path(__file__).resolve().parents[2]
@@ -18,7 +19,7 @@ if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
 from benchmarks.reporting import write_report  # noqa: E402
-from benchmarks.runner import run_bench, scripts_dir  # noqa: E402
+from benchmarks.runner import _read_csv, run_bench, scripts_dir  # noqa: E402
 
 
 def _readme_section():
@@ -164,3 +165,79 @@ def test_estimate_checks_reach_the_headline_and_the_readme(tmp_path):
     h = json.loads((tmp_path / "headline.json").read_text())
     line = next(ln for ln in _readme_section().render(h).splitlines() if "stability grid" in ln)
     assert "held against a finer solve in 8 of 9 checked cases" in line
+
+
+def _bench_mesh():
+    spec = importlib.util.spec_from_file_location("bench_mesh", scripts_dir() / "bench_mesh.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_only_names_known_steps(tmp_path):
+    with pytest.raises(InputError, match="--only"):
+        run_bench(tmp_path / "r", quick=True, only=("mesh", "nosuchstep"))
+    assert not (tmp_path / "r").exists()
+    r = subprocess.run([sys.executable, str(scripts_dir() / "runner.py"), str(tmp_path / "r"), "--only", "x"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "--only" in r.stderr
+
+
+# the user's-path columns the report reads (benchmarks/reporting.py, _h_user_path)
+USER_PATH_COLUMNS = {"scene", "tol", "mixwet_s", "repeats", "error", "base_error", "height_error",
+                     "reference_uncertainty", "estimate", "error_over_estimate", "converged", "within_tol",
+                     "vertices", "evolver_mode", "evolver_s", "evolver_error", "ratio"}
+
+
+def test_user_path_table_reaches_headline_and_readme(tmp_path):
+    # the mesh benchmark's user's path as --quick runs it (tol 1e-3, best of 1, flat Bo 0):
+    # one real solve(scene, method="mesh", tol) through bench_mesh.py's own functions, then
+    # user_path.csv -> runner's CSV reader -> headline.json -> README section
+    bm = _bench_mesh()
+    flat_user = {(0.0, 1e-3): bm._user_solve(bm.flat_scene(0.0), 1e-3)}
+    # placeholders of the shape of bench_flat's Evolver rows (not measurements): the cheaper
+    # run misses the tol, so the peer must be the dearer one
+    se = [{"c": 0.0, "code": "evolver", "mode": "coarse", "error": 2e-3, "height_error": 1e-4, "seconds": 0.5},
+          {"c": 0.0, "code": "evolver", "mode": "fine", "error": 1e-4, "height_error": 2e-4, "seconds": 2.0}]
+    rows = bm.user_path_rows(flat_user, se, {}, [], {}, repeat=1)
+    assert len(rows) == 1 and set(rows[0]) == USER_PATH_COLUMNS
+    r, res = rows[0], flat_user[(0.0, 1e-3)][1]
+    # base radius of the exact spherical cap, V = 1, theta = 60 deg (surface-evolver.md)
+    assert r["base_error"] == pytest.approx(abs(res.base_radius / 0.9974575453 - 1), rel=1e-12)
+    assert r["error"] == max(r["base_error"], r["height_error"]) and r["within_tol"] == (r["error"] <= 1e-3)
+    assert r["evolver_mode"] == "fine" and r["evolver_error"] == 2e-4 and r["ratio"] == r["mixwet_s"] / 2.0
+    assert r["estimate"] == res.error_estimate and r["converged"] == res.converged
+    assert any("| within tol |" in ln for ln in bm.user_path_summary(rows, True))
+    bm._csv(tmp_path / "user_path.csv", rows)
+    res_all = _fake_results()
+    res_all["errors"] = {}
+    res_all["mesh"] = {"rc": 0, "seconds": 1.0, "args": "--repeat 1", "exponents": {},
+                       "ratios": [{"c": 0.0, "level": 1e-3, "mixwet_mode": "extrapolated n=4",
+                                   "evolver_mode": "quadratic r1", "ratio": 0.5}],
+                       "user_path": _read_csv(tmp_path / "user_path.csv")}
+    write_report(tmp_path, res_all)
+    h = json.loads((tmp_path / "headline.json").read_text())
+    up = h["mesh_user_path"]
+    assert up["rows"][0]["converged"] is bool(res.converged) and up["rows"][0]["evolver"] == "fine"
+    assert up["all_within_tol"] is r["within_tol"] and up["max_ratio"] == pytest.approx(r["ratio"])
+    section = _readme_section().render(h)
+    # the user's path heads the section, the oracle ratios come after it as the second view
+    assert section.index("as users call it") < section.index("Second view")
+    assert "| flat, rho g/gamma = 0 | 1e-03 |" in section
+
+
+
+@pytest.mark.bench
+def test_quick_mesh_run_writes_the_users_path(tmp_path):
+    # the real quick mesh step (about a minute on 2 cores; `-m bench` runs it): user_path.csv
+    # has every column the report reads, one row per scene and quick tol, and the README
+    # section leads with it
+    report = run_bench(tmp_path / "r", quick=True, only=("mesh",), echo=lambda line: None)
+    rows = _read_csv(tmp_path / "r" / "mesh" / "user_path.csv")
+    assert set(rows[0]) == USER_PATH_COLUMNS
+    scenes = {r["scene"] for r in rows}
+    assert {(s, t) for s in scenes for t in (1e-3, 1e-4)} == {(r["scene"], r["tol"]) for r in rows}
+    assert scenes == {"flat, rho g/gamma = 0", "flat, rho g/gamma = 1", "striped"}
+    h = json.loads((tmp_path / "r" / "headline.json").read_text())
+    assert len(h["mesh_user_path"]["rows"]) == len(rows)
+    assert "as users call it" in _readme_section().render(h) and report.exists()
