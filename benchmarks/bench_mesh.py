@@ -1,6 +1,6 @@
 """Mesh-tier benchmark against Surface Evolver, both measured in this one run.
 
-Run (one command, about three minutes on 2 cores):
+Run (one command, three to five minutes on 2 cores):
 
     python benchmarks/bench_mesh.py --out bench-report/mesh
 
@@ -464,7 +464,8 @@ def user_path_summary(rows, have_se):
     rep = rows[0]["repeats"] if rows else 0
     L = ["## The user's path: `solve(scene, method=\"mesh\", tol)` against Evolver's cheapest run within tol", "",
          f"mixwet: wall time of `solve` in this process, best of {rep} call(s), imports and caches warm (one "
-         "untimed solve of the scene first), at whatever resolution its own error estimate chooses. True error: "
+         "untimed solve of the scene first), at whatever resolution its own error estimate chooses (striped: "
+         f"`delta={DELTA:g}`, the edge smoothing of the scene Evolver is given). True error: "
          "the larger relative error of base radius and height (flat, against the exact cap or the axisymmetric "
          "reference) or of the two base diameters plus the reference's uncertainty (striped, against the "
          "Richardson reference of its section). Evolver: its cheapest run in this benchmark whose true error, "

@@ -115,7 +115,7 @@ def _user_path(up: dict) -> list[str]:
          "against Surface Evolver's "
          "cheapest run whose true error is within the same tol, measured in the same run (Evolver's own "
          "clock). Scenes V = 1, gamma = 1, theta = 60 deg: flat without and with gravity (rho g/gamma = 1), "
-         "and the striped scene of the second view below. True error: the larger relative error of base "
+         "and the striped scene of the second view below (solved with its edge smoothing, `delta=0.3`). True error: the larger relative error of base "
          "radius and height (flat) or of the two base diameters (striped) against the reference.", "",
          "| scene | tol | mixwet [s] | true error | its estimate | converged | Evolver run | Evolver [s] | "
          "ratio |", "|---|---|---|---|---|---|---|---|---|"]
