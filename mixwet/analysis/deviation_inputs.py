@@ -34,11 +34,18 @@ from ..errors import InputError
 
 __all__ = ["SolveFailure", "FootprintTask", "Context", "MeasuredValues", "SideInputs", "Footprints",
            "ideal_inputs", "simulated_inputs", "perturbations", "measured_at",
-           "pick_concentrations", "QUANTITIES"]
+           "pick_concentrations", "QUANTITIES", "FOOTPRINT_QUANTITIES"]
 
 # measured quantity -> column of the loaded table (its uncertainty is "<column>_uncertainty")
 QUANTITIES = {"sigma": "sigma_N_per_m", "gamma_sl": "gamma_sl_N_per_m",
-              "contact_angle": "contact_angle_deg", "diameter": "diameter_m"}
+              "contact_angle": "contact_angle_deg", "diameter": "diameter_m",
+              "diameter_parallel": "diameter_parallel_m",
+              "diameter_perpendicular": "diameter_perpendicular_m"}
+# the footprint quantities: one diameter on a flat substrate, the extents along and across the
+# grooves on a grooved one (read by the groove-aware inverse)
+FLAT_FOOTPRINT = ("diameter",)
+GROOVED_FOOTPRINT = ("diameter_parallel", "diameter_perpendicular")
+FOOTPRINT_QUANTITIES = FLAT_FOOTPRINT + GROOVED_FOOTPRINT
 _PURE_TOL = 1e-9  # a row at |x1 - 1| or |x1| below this is a pure liquid
 
 
@@ -66,15 +73,29 @@ class SolveFailure:
 
 @dataclass(frozen=True)
 class FootprintTask:
-    """One footprint inverse (:func:`mixwet.contact_angle_from_footprint`): SI inputs."""
+    """One footprint inverse (:func:`mixwet.contact_angle_from_footprint`): SI inputs.
+
+    On a flat substrate ``diameter`` [m]; on a grooved one (``substrate`` the geometry)
+    ``diameter_parallel`` / ``diameter_perpendicular`` [m] (None where not measured) with their
+    standard uncertainties [m], and ``tol`` is that of the forward mesh solves.
+    """
 
     volume: float
     surface_tension: float
-    diameter: float
+    diameter: float | None
     density: float
     gravity: float
     gamma_sv: float
     tol: float
+    diameter_parallel: float | None = None
+    diameter_perpendicular: float | None = None
+    uncertainty_parallel: float | None = None
+    uncertainty_perpendicular: float | None = None
+    substrate: object = None
+
+    @property
+    def grooved(self) -> bool:
+        return self.substrate is not None
 
 
 @dataclass
@@ -107,6 +128,17 @@ class Context:
     density_pure: np.ndarray  # [kg/m^3]
     measured_label: str = "measured"
     geometry: object = None  # the substrate geometry of the drop scenes
+    forward_tol: float = 1e-2  # of the forward mesh solves of a grooved footprint inverse
+
+    @property
+    def grooved(self) -> bool:
+        """True where the drops' substrate breaks axial symmetry (grooves): footprints are
+        then the two extents, read by the groove-aware inverse."""
+        return self.geometry is not None and not getattr(self.geometry, "axisymmetric", True)
+
+    @property
+    def footprint_quantities(self) -> tuple:
+        return GROOVED_FOOTPRINT if self.grooved else FLAT_FOOTPRINT
 
     @property
     def n(self) -> int:
@@ -124,8 +156,9 @@ class MeasuredValues:
     ``grid[q]`` and ``grid_u[q]`` are arrays over the grid; ``ends[j][q]`` (j = 0: pure
     component 1, j = 1: pure component 2) scalars, NaN where the set has no such row or value;
     ``end_volume[j]`` the drop volume of that row [m^3]. Quantities are the keys of
-    :data:`QUANTITIES`. ``grid_dD`` / ``ends_dD`` [m] move a measured diameter to first order
-    (the footprint's angle by d(theta)/dD times the move, no new inverse).
+    :data:`QUANTITIES`. ``grid_dD`` (quantity -> array over the grid) / ``ends_dD`` (per end,
+    quantity -> move) [m] move measured footprint diameters to first order (the footprint's
+    angle by the inverse's gain d(theta)/dD times the move, no new inverse).
     """
 
     grid: dict
@@ -134,8 +167,8 @@ class MeasuredValues:
     ends_u: list
     end_volume: list
     any_wetting: bool = False
-    grid_dD: np.ndarray | None = None
-    ends_dD: tuple = (0.0, 0.0)
+    grid_dD: dict | None = None
+    ends_dD: tuple = ({}, {})
 
     @classmethod
     def empty(cls, n: int, volume: float) -> MeasuredValues:
@@ -163,8 +196,8 @@ class MeasuredValues:
                     mv.ends_u[j][q] = float(_column(all_rows, f"{col}_uncertainty", len(all_rows))[i])
                 if np.isfinite(vols[i]):
                     mv.end_volume[j] = float(vols[i])
-        mv.any_wetting = any(np.isfinite(mv.grid[q]).any() for q in ("gamma_sl", "contact_angle",
-                                                                       "diameter"))
+        mv.any_wetting = any(np.isfinite(mv.grid[q]).any()
+                             for q in ("gamma_sl", "contact_angle", *FOOTPRINT_QUANTITIES))
         return mv
 
     def replaced(self, **changes) -> MeasuredValues:
@@ -194,7 +227,9 @@ class SideInputs:
     failure: list = field(default_factory=list)
     footprint_angle: np.ndarray | None = None   # from the measured diameter [deg]
     footprint_gamma_sl: np.ndarray | None = None  # [N/m]
-    footprint_dtheta: np.ndarray | None = None    # d(theta)/d(diameter) [deg/m]
+    footprint_dtheta: np.ndarray | None = None    # d(theta)/d(diameter) [deg/m] (flat)
+    footprint_gain: list | None = None          # per row: quantity -> d(theta)/d(value) [deg/m]
+    footprint_result: list | None = None        # per row: the inverse's result (or None)
     end_routes: tuple = ()                      # (route of end 1, route of end 2), ideal only
 
 
@@ -217,9 +252,34 @@ class Footprints:
         return None
 
 
-def _fp_task(ctx: Context, volume, glv, diameter, density, gsv) -> FootprintTask:
-    return FootprintTask(float(volume), float(glv), float(diameter), float(density),
-                         float(ctx.footprint_gravity), float(gsv), float(ctx.inverse_tol))
+def _opt(v):
+    return float(v) if v is not None and np.isfinite(v) else None
+
+
+def _fp_task(ctx: Context, volume, glv, D: dict, density, gsv, U: dict | None = None) -> FootprintTask:
+    """The inverse of one footprint: ``D`` maps the footprint quantities to measured values
+    [m] (NaN where not measured), ``U`` to their standard uncertainties."""
+    U = U or {}
+    common = (float(volume), float(glv))
+    if not ctx.grooved:
+        return FootprintTask(*common, float(D["diameter"]), float(density),
+                             float(ctx.footprint_gravity), float(gsv), float(ctx.inverse_tol))
+    par, perp = _opt(D.get("diameter_parallel")), _opt(D.get("diameter_perpendicular"))
+    return FootprintTask(*common, None, float(density), float(ctx.footprint_gravity), float(gsv),
+                         float(ctx.forward_tol), diameter_parallel=par,
+                         diameter_perpendicular=perp,
+                         uncertainty_parallel=_opt(U.get("diameter_parallel")) if par else None,
+                         uncertainty_perpendicular=(_opt(U.get("diameter_perpendicular"))
+                                                    if perp else None),
+                         substrate=ctx.geometry)
+
+
+def _has_footprint(ctx: Context, values: dict):
+    """Where the measured footprint is given (array or scalar of bool)."""
+    out = False
+    for q in ctx.footprint_quantities:
+        out = out | np.isfinite(values[q])
+    return out
 
 
 def _fp_source(ctx: Context) -> str:
@@ -228,14 +288,31 @@ def _fp_source(ctx: Context) -> str:
     return f"footprint: measured diameter (g = {ctx.gravity:g} m/s^2)"
 
 
+def _gains(r) -> dict:
+    """d(theta)/d(measured value) [deg/m] of an inverse's answer, per footprint quantity."""
+    if hasattr(r, "gain"):  # the groove-aware inverse: its fit's gains
+        return {q: float(r.gain.get(q, 0.0)) for q in GROOVED_FOOTPRINT}
+    return {"diameter": float(r.dtheta_ddiameter)}
+
+
+def _moved(theta, gains, dD) -> float:
+    """A footprint angle moved to first order by measured-diameter moves ``dD`` [m]."""
+    if not dD:
+        return theta
+    return theta + sum(gains.get(q, 0.0) * float(d) for q, d in dD.items())
+
+
 def _footprint_value(fp: Footprints, task: FootprintTask, where: str):
-    """(theta [deg], gamma_sl [N/m], failure, dtheta/dD [deg/m]) of a footprint; an impossible
-    diameter raises."""
+    """(theta [deg], gamma_sl [N/m], failure, gains, result) of a footprint; an impossible
+    diameter raises (on grooves a footprint that wicks or falls in a regime change's gap is a
+    result, returned as the failure value of that row)."""
     r = fp.get(task)
     if r is None:  # not solved yet (first pass)
-        return math.nan, math.nan, None, math.nan
+        return math.nan, math.nan, None, {}, None
     if not isinstance(r, SolveFailure):  # a FootprintResult
-        return float(r.contact_angle), float(r.gamma_sl), None, float(r.dtheta_ddiameter)
+        return float(r.contact_angle), float(r.gamma_sl), None, _gains(r), r
+    if r.kind in ("wicks", "regime gap"):
+        return math.nan, math.nan, r, {}, None
     if r.kind == "input":
         raise InputError(f"measured diameter at {where}", f"{task.diameter:.6g} m",
                          r.valid or r.message,
@@ -243,7 +320,7 @@ def _footprint_value(fp: Footprints, task: FootprintTask, where: str):
                          f"{1e3 * task.surface_tension:.4g} mN/m has this footprint; for pores of "
                          "another scale give contact angles or gamma_sl, or the pores' drop "
                          "volume (volume_uL column)")
-    return math.nan, math.nan, r, math.nan
+    return math.nan, math.nan, r, {}, None
 
 
 def _eos_gamma_sl(ctx: Context, gsv, glv, x_mole):
@@ -308,14 +385,16 @@ def ideal_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideInputs
             gsl, s_sl = m["gamma_sl"], "measured"
         elif np.isfinite(m["contact_angle"]):
             gsl, s_sl = float(_young(m["contact_angle"], gsv, glv)), "Young: measured angle"
-        elif np.isfinite(m["diameter"]):
-            task = _fp_task(ctx, mv.end_volume[j], glv, m["diameter"], ctx.density_pure[j], gsv)
-            th, gsl, fail, dth = _footprint_value(fp, task, f"pure {name}")
+        elif _has_footprint(ctx, m):
+            task = _fp_task(ctx, mv.end_volume[j], glv, m, ctx.density_pure[j], gsv, mv.ends_u[j])
+            th, gsl, fail, gains, _ = _footprint_value(fp, task, f"pure {name}")
             if fail is not None:
-                raise InputError(f"measured diameter of pure {name}", m["diameter"],
-                                 "a footprint the inverse can solve", str(fail))
+                raise InputError(f"measured diameter of pure {name}",
+                                 {q: m[q] for q in ctx.footprint_quantities},
+                                 "a footprint the inverse can solve (the pure liquids are the "
+                                 "ideal line's ends)", str(fail))
             if mv.ends_dD[j]:
-                gsl = float(_young(th + dth * mv.ends_dD[j], gsv, glv))
+                gsl = float(_young(_moved(th, gains, mv.ends_dD[j]), gsv, glv))
             s_sl = _fp_source(ctx).replace("footprint: measured diameter", "footprint")
         else:
             gsl = float(_eos_gamma_sl(ctx, gsv, glv, xm))
@@ -356,14 +435,20 @@ def simulated_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideIn
     th_fp = np.full(n, np.nan)
     gsl_fp = np.full(n, np.nan)
     dth_fp = np.full(n, np.nan)
-    D = mv.grid["diameter"]
-    for i in np.flatnonzero(np.isfinite(D)):
-        task = _fp_task(ctx, ctx.volume[i], glv[i], D[i], ctx.density[i], ctx.gamma_sv[i])
-        th_fp[i], gsl_fp[i], fail[i], dth_fp[i] = _footprint_value(fp, task, _pct(ctx.x[i]))
+    gains = [{} for _ in range(n)]
+    results = [None] * n
+    use_fp = np.asarray(_has_footprint(ctx, mv.grid), dtype=bool)
+    for i in np.flatnonzero(use_fp):
+        D = {q: mv.grid[q][i] for q in ctx.footprint_quantities}
+        U = {q: mv.grid_u[q][i] for q in ctx.footprint_quantities}
+        task = _fp_task(ctx, ctx.volume[i], glv[i], D, ctx.density[i], ctx.gamma_sv[i], U)
+        th_fp[i], gsl_fp[i], fail[i], gains[i], results[i] = _footprint_value(fp, task,
+                                                                              _pct(ctx.x[i]))
+        dth_fp[i] = gains[i].get("diameter", math.nan)
     if mv.grid_dD is not None:  # a first-order move of the measured diameters
-        th_fp = np.clip(th_fp + dth_fp * mv.grid_dD, 0.0, 180.0)
+        th_fp = np.clip([_moved(th_fp[i], gains[i], {q: d[i] for q, d in mv.grid_dD.items()})
+                         for i in range(n)], 0.0, 180.0)
         gsl_fp = _young(th_fp, ctx.gamma_sv, glv)
-    use_fp = np.isfinite(D)
     gsl = np.where(use_fp, gsl_fp, gsl)
     src_sl = np.where(use_fp, _fp_source(ctx), src_sl)
     th_m = mv.grid["contact_angle"]
@@ -379,7 +464,8 @@ def simulated_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideIn
             fail[i] = None
     th, spr = angles(ctx.gamma_sv, gsl, glv, n)
     return SideInputs(glv, src_lv.astype(object), gsl, src_sl.astype(object), th, spr, fail,
-                      footprint_angle=th_fp, footprint_gamma_sl=gsl_fp, footprint_dtheta=dth_fp)
+                      footprint_angle=th_fp, footprint_gamma_sl=gsl_fp, footprint_dtheta=dth_fp,
+                      footprint_gain=gains, footprint_result=results)
 
 
 def perturbations(mv: MeasuredValues, sim: SideInputs, ideal: SideInputs, consistent: bool):
@@ -396,22 +482,24 @@ def perturbations(mv: MeasuredValues, sim: SideInputs, ideal: SideInputs, consis
     not moved there.
     """
     out_sim, out_ideal = [], []
-    route_q = {"measured": "gamma_sl", "Young": "contact_angle", "footprint": "diameter"}
-    used = np.zeros(len(sim.gamma_sl_source), dtype=object)
+    route_q = {"measured": ("gamma_sl",), "Young": ("contact_angle",),
+               "footprint": FOOTPRINT_QUANTITIES}
+    used = [() for _ in sim.gamma_sl_source]
     for i, src in enumerate(sim.gamma_sl_source):
-        used[i] = next((q for k, q in route_q.items() if str(src).startswith(k)), None)
+        used[i] = next((q for k, q in route_q.items() if str(src).startswith(k)), ())
+    by_fp = np.array([bool(set(u) & set(FOOTPRINT_QUANTITIES)) for u in used], dtype=bool)
     for q in QUANTITIES:
         u = mv.grid_u[q]
         if q == "sigma":
-            feeds = np.isfinite(mv.grid[q]) & ~((used == "diameter") & consistent)
+            feeds = np.isfinite(mv.grid[q]) & ~(by_fp & consistent)
         else:
-            feeds = used == q
+            feeds = np.array([q in used_i for used_i in used], dtype=bool) & np.isfinite(mv.grid[q])
         ok = feeds & np.isfinite(u) & (u > 0)
         if not ok.any():
             continue
         du = np.where(ok, u, 0.0)
-        if q == "diameter":
-            out_sim.append((q, mv.replaced(grid_dD=du)))
+        if q in FOOTPRINT_QUANTITIES:
+            out_sim.append((q, mv.replaced(grid_dD={q: du})))
             continue
         grid = dict(mv.grid)
         grid[q] = np.where(ok, mv.grid[q] + du, mv.grid[q])
@@ -421,12 +509,12 @@ def perturbations(mv: MeasuredValues, sim: SideInputs, ideal: SideInputs, consis
     for j, route in enumerate(ideal.end_routes):
         m, mu = mv.ends[j], mv.ends_u[j]
         route_word = route.split(" ", 1)[1] if " " in route else route
-        qs = ["sigma"] + [q for k, q in route_q.items() if route_word.startswith(k)]
+        qs = ["sigma"] + [q for k, qq in route_q.items() if route_word.startswith(k) for q in qq]
         for q in qs:
             if np.isfinite(m[q]) and np.isfinite(mu[q]) and mu[q] > 0:
-                if q == "diameter":
-                    dD = [0.0, 0.0]
-                    dD[j] = mu[q]
+                if q in FOOTPRINT_QUANTITIES:
+                    dD = [{}, {}]
+                    dD[j] = {q: mu[q]}
                     out_ideal.append((f"{q} of end {j + 1}", mv.replaced(ends_dD=tuple(dD))))
                     continue
                 ends = [dict(e) for e in mv.ends]

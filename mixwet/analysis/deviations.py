@@ -169,7 +169,8 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
                    method: str = "auto", tol: float | None = None,
                    gravity: float = STANDARD_GRAVITY, normalise="first", k: float = 3.0,
                    scheduler: Any = "serial", workers: int | None = None,
-                   progress: bool = False, checkpoint=None, fresh: bool = False) -> DeviationRun:
+                   progress: bool = False, checkpoint=None, fresh: bool = False,
+                   flag_regime_changes: bool = False) -> DeviationRun:
     """:func:`deviations` keeping the solved drops (for the figures).
 
     Parameters
@@ -188,9 +189,11 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
     footprint : {"consistent", "cap"}
         How a measured diameter becomes a contact angle: with the run's gravity (default; the
         simulated drop then has the measured diameter by construction) or, as the seed did,
-        through the zero-gravity spherical cap (then simulated with ``gravity``). Footprints
-        are read as axisymmetric drops on a flat substrate (on ``surface="grooved"`` that is
-        the seed's approximation: the inverse has no groove model).
+        through the zero-gravity spherical cap (then simulated with ``gravity``). On
+        ``surface="grooved"`` footprints are the measured extents along and across the
+        grooves (``diameter_parallel_m``, ``diameter_perpendicular_m``, either or both), read
+        by the groove-aware inverse through the mesh tier (one Young angle fitted to both, see
+        :func:`mixwet.contact_angle_from_footprint`); ``"cap"`` is for flat substrates only.
     tol : float, optional
         Solver tolerance [-] (relative); default 1e-6 on smooth surfaces, 1e-2 on grooved ones.
     gravity : float
@@ -217,6 +220,12 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
         replaced, with a :class:`~mixwet.errors.MixwetWarning`.
     fresh : bool
         Ignore the results in ``checkpoint`` and solve everything again.
+    flag_regime_changes : bool
+        On grooves, also count as anomalies the sign changes at rows that sit at a change of
+        the groove model's regime (column ``regime_change``: the ideal or simulated drop's
+        regime differs from a neighbour's, the footprint lies at a jump of the forward model
+        or in the gap a regime change leaves). Default False: such a sign change is a
+        property of the model's regimes, reported in ``regime_note``, not flagged.
 
     Returns
     -------
@@ -255,6 +264,11 @@ def _options(kw) -> dict:
     if o["tol"] is None:  # the mesh tier's grooved model costs seconds per drop at 1e-2
         o["tol"] = 1e-2 if o["surface"] == "grooved" else 1e-6
     o["tol"] = float(in_range("tol", o["tol"], 0, 1, lo_open=True, hi_open=True))
+    if o["surface"] == "grooved" and o["footprint"] == "cap":
+        raise InputError("footprint", "cap", "'consistent' on surface='grooved' (the zero-gravity "
+                         "cap reading is the seed's approximation for flat substrates; grooved "
+                         "footprints are read by the groove-aware inverse)")
+    o["flag_regime_changes"] = bool(o["flag_regime_changes"])
     o["T"] = float(in_range("T", o["T"], 0, None, lo_open=True, unit="K"))
     o["volume"] = float(in_range("volume", o["volume"], 0, None, lo_open=True, unit="m^3"))
     o["gravity"] = float(in_range("gravity", o["gravity"], 0, None, unit="m/s^2"))
@@ -331,6 +345,7 @@ def _context(o):
     meas = meas_all = None
     if o["measured"] is not None:
         meas_all = di.measured_at(o["measured"], system, T, basis)
+        _check_footprint_columns(meas_all, o["surface"])
         xs = di.pick_concentrations(o["concentrations"], meas_all["x1"].to_numpy())
         meas = meas_all.set_index("x1").loc[xs].reset_index()
     elif o["concentrations"] is None:
@@ -364,12 +379,32 @@ def _context(o):
         gamma_lv_ideal_model=ideal_glv,
         sigma_pure=np.asarray(mixture_sigma(system, [1.0, 0.0], T, model="ideal"), float),
         density_pure=np.asarray(mixture_density(system, [1.0, 0.0], T), float),
-        measured_label=label, geometry=substrate_geometry(nonid["substrate"]))
+        measured_label=label, geometry=substrate_geometry(nonid["substrate"]),
+        forward_tol=min(max(o["tol"], 1e-5), 1e-2))
     if meas is None:
         mv = di.MeasuredValues.empty(n, o["volume"])
     else:
         mv = di.MeasuredValues.from_tables(meas, meas_all, o["volume"])
     return ctx, mv, meas
+
+
+def _check_footprint_columns(meas, surface):
+    """Measured footprints must fit the surface: one diameter on a smooth one, the extents
+    along / across the grooves on a grooved one (a drop on grooves is elongated along them, so
+    one diameter does not say which extent it is)."""
+    def given(col):
+        return col in meas and np.isfinite(meas[col].to_numpy(dtype=float)).any()
+
+    if surface == "smooth":
+        for col in ("diameter_parallel_m", "diameter_perpendicular_m"):
+            if given(col):
+                raise InputError("measured", col, "diameter_m (or _mm, _um) on a smooth surface; "
+                                 "parallel and perpendicular diameters need surface='grooved'")
+    elif given("diameter_m"):
+        raise InputError("measured", "diameter_m", "diameter_parallel_m and/or "
+                         "diameter_perpendicular_m (or _mm, _um) on surface='grooved': a drop on "
+                         "grooves is elongated along them, so one diameter does not say which "
+                         "extent it is")
 
 
 @dataclass
@@ -448,6 +483,13 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
     tasks = list(tasks)
     if not tasks:
         return []
+    # identical tasks are solved once (e.g. both sides' drops of a pure liquid)
+    uniq = list(dict.fromkeys(tasks))
+    if len(uniq) < len(tasks):
+        solved = solve_tasks(uniq, scheduler=scheduler, workers=workers, progress=progress,
+                             desc=desc, store=store)
+        by_task = dict(zip(uniq, solved, strict=True))
+        return [by_task[t] for t in tasks]
     keys = [_task_key(t) for t in tasks] if store is not None else [None] * len(tasks)
     have = store.get_objects(keys) if store is not None else {}
     out = [have.get(k) if k is not None else None for k in keys]
@@ -475,6 +517,14 @@ def _run_task(task):
     from ..wetting.solve import solve
 
     try:
+        if isinstance(task, di.FootprintTask) and task.grooved:
+            return contact_angle_from_footprint(
+                volume=task.volume, surface_tension=task.surface_tension,
+                substrate=task.substrate, diameter_parallel=task.diameter_parallel,
+                diameter_perpendicular=task.diameter_perpendicular,
+                uncertainty_parallel=task.uncertainty_parallel,
+                uncertainty_perpendicular=task.uncertainty_perpendicular,
+                density=task.density, gravity=task.gravity, gamma_sv=task.gamma_sv, tol=task.tol)
         if isinstance(task, di.FootprintTask):
             return contact_angle_from_footprint(
                 volume=task.volume, surface_tension=task.surface_tension, diameter=task.diameter,
@@ -483,6 +533,9 @@ def _run_task(task):
     except ConvergenceError as e:
         return SolveFailure("not converged", str(e))
     except InputError as e:
+        regime = getattr(e, "regime", None)  # a wicking footprint, or one in a regime's gap
+        if regime is not None:
+            return SolveFailure("wicks" if regime == "wicks" else "regime gap", str(e), regime)
         return SolveFailure("input", str(e), e.valid)
     except MixwetError as e:  # a scene this tier cannot treat (options were checked up front)
         return SolveFailure("not solved", str(e))
@@ -524,8 +577,12 @@ def _solve_sides(ctx, sides: _Sides, o) -> dict:
     for j, (_, inp) in enumerate(sides.ideal_pert):
         add(("ideal", j), inp, solvable(inp))
     tasks = [_drop_tasks(ctx, inp, o, [i])[0] for _, i, inp in jobs]
-    solved = solve_tasks(tasks, scheduler=o["scheduler"], workers=o["workers"],
-                         progress=o["progress"], desc=f"{ctx.system} drops", store=o["store"]())
+    known = _inverse_drops(ctx, sides, o)
+    todo = [t for t in tasks if t not in known]
+    got = dict(zip(todo, solve_tasks(todo, scheduler=o["scheduler"], workers=o["workers"],
+                                     progress=o["progress"], desc=f"{ctx.system} drops",
+                                     store=o["store"]()), strict=True))
+    solved = [known[t] if t in known else got[t] for t in tasks]
     out = {"ideal": [None] * n, "sim": [None] * n}
     for j in range(len(sides.sim_pert)):
         out[("sim", j)] = [None] * n
@@ -541,6 +598,26 @@ def _solve_sides(ctx, sides: _Sides, o) -> dict:
         key = ("sim", j)
         out[key] = [out["sim"][i] if r is None else r for i, r in enumerate(out[key])]
     return out
+
+
+def _inverse_drops(ctx, sides: _Sides, o) -> dict:
+    """Drops the groove-aware footprint inverses already solved: the forward solve at each
+    answer, keyed by the drop task it is (same scene, tier choice and tol), so the simulated
+    drop built from a measured footprint is not solved twice."""
+    known = {}
+    if not ctx.grooved or o["method"] != "auto":
+        return known
+    for task, r in sides.footprints.results.items():
+        fwd = getattr(r, "forward", None)
+        if fwd is None or task.tol != o["tol"]:
+            continue
+        from ..wetting.scene import Scene
+
+        scene = Scene(volume=task.volume, surface_tension=task.surface_tension,
+                      contact_angle=float(r.contact_angle), density=task.density,
+                      gravity=task.gravity, substrate=task.substrate)
+        known[DropTask(scene, o["method"], o["tol"])] = fwd
+    return known
 
 
 # --- step 3: tabulate ---------------------------------------------------------------------
@@ -579,11 +656,129 @@ def _tabulate(ctx, sides: _Sides, results, meas, o):
         tab[f"contact_angle_{side}_deg"] = inp.theta
         _result_columns(tab, side, results[side], notes)
     _gravity_columns(tab, ctx, sim)
-    if meas is not None and "diameter_m" in meas:
+    if meas is not None and "diameter_m" in meas and not ctx.grooved:
         _measured_columns(tab, meas, ctx, sim)
+    if meas is not None and ctx.grooved and any(f"diameter_{q}_m" in meas for q in _EXTENTS):
+        _grooved_measured_columns(tab, meas, sim)
     tab["by_construction"] = _by_construction(tab, ctx, sides)
+    if ctx.grooved:
+        _regime_columns(tab, sides, results, notes)
     tab["note"] = notes
     return tab
+
+
+_EXTENTS = ("parallel", "perpendicular")
+
+
+def _grooved_measured_columns(tab, meas, sim):
+    """Measured extents along / across the grooves, their aspect ratio and the groove-aware
+    inverse's answer (angle, gamma_sl, error bound, misfit of the fit to both extents)."""
+    n = len(tab)
+
+    def col(c):
+        return meas[c].to_numpy(dtype=float) if c in meas else np.full(n, np.nan)
+
+    par, perp = col("diameter_parallel_m"), col("diameter_perpendicular_m")
+    tab["diameter_parallel_measured_m"] = par
+    tab["diameter_perpendicular_measured_m"] = perp
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tab["aspect_ratio_measured"] = par / perp
+    # the mean of the two extents, as the mesh tier's base_diameter on grooves
+    tab["diameter_measured_m"] = 0.5 * (par + perp)
+    u = {q: col(f"diameter_{q}_m_uncertainty") for q in _EXTENTS}
+    if any(np.isfinite(v).any() for v in u.values()):
+        for q in _EXTENTS:
+            tab[f"diameter_{q}_measured_uncertainty_m"] = u[q]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tab["aspect_ratio_measured_uncertainty"] = tab["aspect_ratio_measured"] * np.sqrt(
+                (u["parallel"] / par) ** 2 + (u["perpendicular"] / perp) ** 2)
+    res = sim.footprint_result or [None] * n
+
+    def attr(name, default=math.nan):
+        return [getattr(r, name) if r is not None else default for r in res]
+
+    tab["contact_angle_footprint_deg"] = sim.footprint_angle
+    tab["gamma_sl_footprint_N_per_m"] = sim.footprint_gamma_sl
+    tab["contact_angle_footprint_error_deg"] = np.asarray(attr("contact_angle_error"), float)
+    unc = [v if v is not None else math.nan for v in attr("contact_angle_uncertainty")]
+    tab["contact_angle_footprint_uncertainty_deg"] = np.asarray(unc, float)
+    tab["footprint_misfit"] = np.asarray(attr("misfit"), float)
+    tab["footprint_converged"] = attr("converged", False)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tab["difference_rel"] = tab["diameter_sim_m"].to_numpy(dtype=float) / tab[
+            "diameter_measured_m"].to_numpy(dtype=float) - 1.0
+
+
+def _regime_columns(tab, sides, results, notes):
+    """Per row, the groove model's regime (``regime``: e.g. ``"effective, Gibbs limit"``,
+    ``"wicks"``, ``"regime gap: ..."``), the regimes of both drops and of the footprint's
+    answer, and ``regime_change``: the row sits at a change of regime (a drop's regime differs
+    from a neighbour's, the footprint lies at a jump of the forward model, or in a gap)."""
+    from ..wetting.inverse_patterned import regime_of
+
+    n = len(tab)
+
+    def reg(r):
+        if isinstance(r, SolveFailure):
+            return "wicks" if r.kind == "wicks" else (r.valid if r.kind == "regime gap" else "failed")
+        return regime_of(r) if _is_drop(r) else "failed"
+
+    ideal = [reg(r) for r in results["ideal"]]
+    sim = [reg(r) for r in results["sim"]]
+    fp = sides.sim.footprint_result or [None] * n
+    tab["regime_ideal"] = ideal
+    tab["regime_sim"] = sim
+    tab["regime_footprint"] = [r.regime if r is not None else "" for r in fp]
+    jump = np.array([bool(r is not None and r.at_jump) for r in fp])
+    tab["footprint_at_jump"] = jump
+    regime = []
+    for i in range(n):
+        if sim[i] == "wicks" or sim[i].startswith("regime gap"):
+            regime.append(sim[i])
+        else:
+            regime.append(sim[i] + (" (footprint at a jump of the model)" if jump[i] else ""))
+        if sim[i] == "wicks":
+            notes[i] = _join(notes[i], "wicks (r cos theta_Y >= 1: the grooves take the liquid, no "
+                             "drop): a result of the groove model, not a failure")
+        elif sim[i].startswith("regime gap"):
+            notes[i] = _join(notes[i], "the measured footprint falls in the gap a change of the "
+                             "groove model's regime leaves (no Young angle reproduces it)")
+    tab["regime"] = regime
+    tab["regime_change"] = regime_changes(ideal, sim, jump)
+    # a wicking or gap row is a result: its note says so; the failure wording goes
+    for i in range(n):
+        if sim[i] == "wicks" or sim[i].startswith("regime gap"):
+            notes[i] = "; ".join(p for p in notes[i].split("; ") if not p.startswith(
+                ("simulated drop wicks", "simulated drop regime gap", "simulated drop spreads")))
+
+
+def regime_changes(regime_ideal, regime_sim, at_jump) -> np.ndarray:
+    """Rows that sit at a change of regime: the (ideal, simulated) regime pair differs from
+    that of the previous or next row, the footprint is at a jump, or the row is a gap.
+
+    Parameters
+    ----------
+    regime_ideal, regime_sim : sequence of str
+        Regimes of the two drops per row, in composition order.
+    at_jump : sequence of bool
+
+    Returns
+    -------
+    ndarray of bool
+
+    Examples
+    --------
+    >>> regime_changes(["a", "a", "a"], ["a", "b", "b"], [False, False, False]).tolist()
+    [True, True, False]
+    """
+    pair = list(zip(regime_ideal, regime_sim, strict=True))
+    n = len(pair)
+    out = np.array([bool(j) or str(s).startswith("regime gap") for j, s in
+                    zip(at_jump, regime_sim, strict=True)], dtype=bool)
+    for i in range(n - 1):
+        if pair[i] != pair[i + 1]:
+            out[i] = out[i + 1] = True
+    return out
 
 
 def _gravity_columns(tab, ctx, sim):
@@ -656,6 +851,7 @@ def _result_columns(tab, side, results, notes):
         tab[f"diameter_perpendicular_{side}_m"] = np.asarray(col("base_diameter_perpendicular"),
                                                              dtype=float)
         tab[f"aspect_ratio_{side}"] = np.asarray(col("aspect_ratio"), dtype=float)
+    tab[f"error_estimate_{side}"] = np.asarray(col("error_estimate"), dtype=float)
     tab[f"tier_{side}"] = col("tier", "failed")
     tab[f"converged_{side}"] = [_is_drop(r) and bool(r.converged) for r in results]
     tab[f"spreads_{side}"] = spr
@@ -692,7 +888,8 @@ def _normalise_step(tab, norm):
     has_m = "diameter_measured_m" in tab
     if has_m:
         D_m = tab["diameter_measured_m"].to_numpy(dtype=float)
-        support &= np.isfinite(D_m)
+        if np.isfinite(D_m).any():  # on grooves one extent alone may be measured
+            support &= np.isfinite(D_m)
     tab["diameter_norm_ideal"] = _normalise(D_i, norm, support)
     tab["diameter_norm_sim"] = _normalise(D_s, norm, support)
     tab["deviation_sim"] = tab["diameter_norm_sim"] - tab["diameter_norm_ideal"]
@@ -702,7 +899,39 @@ def _normalise_step(tab, norm):
         tab["diameter_norm_measured"] = _normalise(D_m, norm, support)
         tab["deviation_measured"] = tab["diameter_norm_measured"] - tab["diameter_norm_ideal"]
         tab["difference"] = tab["diameter_norm_sim"] - tab["diameter_norm_measured"]
+    if "diameter_parallel_sim_m" in tab and "diameter_parallel_ideal_m" in tab:
+        _extent_deviations(tab, norm, support)
     return support
+
+
+def _extent_deviations(tab, norm, support):
+    """On grooves: the deviations of each extent (normalised as the diameters) and of the
+    aspect ratio D_par / D_perp (dimensionless, not normalised):
+
+        deviation_<q>_sim = Dn_<q>,sim - Dn_<q>,ideal     (q: parallel, perpendicular)
+        deviation_aspect_ratio_sim = AR_sim - AR_ideal
+
+    and with measured extents ``deviation_<q>_measured``, ``difference_<q>`` (sim - measured)
+    and ``deviation_aspect_ratio_measured``, ``difference_aspect_ratio``."""
+    sides = ["ideal", "sim"] + (["measured"] if "aspect_ratio_measured" in tab else [])
+    for q in _EXTENTS:
+        sup = support.copy()
+        for side in sides:
+            D = tab[f"diameter_{q}_{side}_m"].to_numpy(dtype=float)
+            if np.isfinite(D).any():
+                sup &= np.isfinite(D)
+        for side in sides:
+            D = tab[f"diameter_{q}_{side}_m"].to_numpy(dtype=float)
+            tab[f"diameter_{q}_norm_{side}"] = _normalise(D, norm, sup)
+        tab[f"deviation_{q}_sim"] = tab[f"diameter_{q}_norm_sim"] - tab[f"diameter_{q}_norm_ideal"]
+        if "measured" in sides:
+            tab[f"deviation_{q}_measured"] = (tab[f"diameter_{q}_norm_measured"]
+                                              - tab[f"diameter_{q}_norm_ideal"])
+            tab[f"difference_{q}"] = tab[f"diameter_{q}_norm_sim"] - tab[f"diameter_{q}_norm_measured"]
+    tab["deviation_aspect_ratio_sim"] = tab["aspect_ratio_sim"] - tab["aspect_ratio_ideal"]
+    if "measured" in sides:
+        tab["deviation_aspect_ratio_measured"] = tab["aspect_ratio_measured"] - tab["aspect_ratio_ideal"]
+        tab["difference_aspect_ratio"] = tab["aspect_ratio_sim"] - tab["aspect_ratio_measured"]
 
 
 def _check_normalise(normalise):
@@ -767,6 +996,24 @@ def _propagate(tab, ctx, sides: _Sides, results, norm, support) -> dict:
                    / _norm_scale(tab["diameter_measured_m"], norm, support))
         series["deviation_measured"] = u_n
         series["difference"] = u_n
+    if "deviation_aspect_ratio_sim" in tab:  # grooves: each extent and the aspect ratio
+        for q in _EXTENTS:
+            series[f"deviation_{q}_sim"] = None
+            if f"deviation_{q}_measured" in tab:
+                ucol = f"diameter_{q}_measured_uncertainty_m"
+                u_q = None
+                if ucol in tab:
+                    sup = support & np.isfinite(tab[f"diameter_{q}_measured_m"].to_numpy(dtype=float))
+                    u_q = (tab[ucol].to_numpy(dtype=float)
+                           / _norm_scale(tab[f"diameter_{q}_measured_m"], norm, sup))
+                series[f"deviation_{q}_measured"] = u_q
+                series[f"difference_{q}"] = u_q
+        series["deviation_aspect_ratio_sim"] = None
+        if "deviation_aspect_ratio_measured" in tab:
+            u_ar = (tab["aspect_ratio_measured_uncertainty"].to_numpy(dtype=float)
+                    if "aspect_ratio_measured_uncertainty" in tab else None)
+            series["deviation_aspect_ratio_measured"] = u_ar
+            series["difference_aspect_ratio"] = u_ar
     return series
 
 
@@ -774,6 +1021,22 @@ def _propagate(tab, ctx, sides: _Sides, results, norm, support) -> dict:
 
 _LABELS = {"deviation_sim": "simulated deviation", "deviation_measured": "measured deviation",
            "difference": "simulated - measured"}
+for _q in ("parallel", "perpendicular", "aspect_ratio"):
+    _w = _q.replace("_", " ")
+    _LABELS[f"deviation_{_q}_sim"] = f"simulated {_w} deviation"
+    _LABELS[f"deviation_{_q}_measured"] = f"measured {_w} deviation"
+    _LABELS[f"difference_{_q}"] = f"simulated - measured {_w}"
+
+
+def _scale_column(tab, name):
+    """The normalised series whose magnitude sets a deviation's no-sign threshold."""
+    side = "measured" if name.endswith("_measured") else "sim"
+    for q in ("parallel", "perpendicular"):
+        if q in name:
+            return f"diameter_{q}_norm_{side}"
+    if "aspect_ratio" in name:
+        return f"aspect_ratio_{side}"
+    return f"diameter_norm_{side}"
 
 
 def _flag_step(tab, series, o):
@@ -786,10 +1049,22 @@ def _flag_step(tab, series, o):
     x = tab["x1"].to_numpy()
     tests = {}
     constr = tab["by_construction"].astype(str).to_numpy()
+    at_change = (tab["regime_change"].to_numpy(dtype=bool) if "regime_change" in tab
+                 else np.zeros(n, dtype=bool))
+    regime_note = [""] * n
+    # on grooves the drops' own error estimates (bounds, far below tol where the model is
+    # sharp) say what difference has no sign: 3 x the two drops' estimates
+    est = None
+    if "regime" in tab:
+        est = 3.0 * np.nanmax(np.r_[tab["error_estimate_ideal"].to_numpy(dtype=float)
+                                    + tab["error_estimate_sim"].to_numpy(dtype=float), 0.0])
     for name, unc in series.items():
         y = tab[name].to_numpy(dtype=float)
         ok = np.isfinite(y)
-        if name == "difference":  # zero by construction: not data about agreement
+        if est is not None and name.startswith("deviation") and name.endswith("_measured"):
+            # at a pure end built from this measured footprint: zero up to the inverse's error
+            ok &= ~np.array(["deviation_measured (" in c for c in constr])
+        if name.startswith("difference"):  # zero by construction: not data about agreement
             skip = np.array(["difference (" in c for c in constr])
             if ok.any() and skip[ok].all():
                 tests[name] = ("not tested: identical by construction (simulated from the "
@@ -803,9 +1078,10 @@ def _flag_step(tab, series, o):
         if ok.sum() < 3:
             continue
         # a difference below ~10 solver tolerances of the normalised diameters has no sign
-        scale = np.nanmax(np.abs(tab[f"diameter_norm_{'sim' if name != 'deviation_measured' else 'measured'}"]))
+        scale = float(np.nanmax(np.abs(tab[_scale_column(tab, name)])))
+        zero_tol = 10.0 * o["tol"] * scale if est is None else est * scale
         f = flag_anomalies(x[ok], y[ok], None if u is None else u[ok], k=o["k"],
-                           label=_LABELS[name], zero_tol=10.0 * o["tol"] * float(scale))
+                           label=_LABELS[name], zero_tol=zero_tol)
         if f.outlier_test:
             tests[name] = "sign and smooth-fit"
         elif u is None:
@@ -814,11 +1090,18 @@ def _flag_step(tab, series, o):
             tests[name] = (f"sign only ({int(ok.sum())} finite points: the smooth-fit k-sigma test "
                            "needs at least 7)")
         for j, i in enumerate(np.flatnonzero(ok)):
-            if f.flag[j]:
-                flag[i] = True
-                reason[i] = _join(reason[i], f.reason[j])
+            if not f.flag[j]:
+                continue
+            if at_change[i] and not o["flag_regime_changes"]:
+                regime_note[i] = _join(regime_note[i], f"{f.reason[j]} (at a regime change: not "
+                                       "counted; flag_regime_changes=True counts it)")
+                continue
+            flag[i] = True
+            reason[i] = _join(reason[i], f.reason[j])
     tab["flag"] = flag
     tab["flag_reason"] = reason
+    if "regime" in tab:
+        tab["regime_note"] = regime_note
     return tests
 
 
@@ -830,6 +1113,7 @@ def _meta(tab, ctx, mv, meas, o, tests):
         surface=o["surface"], volume_m3=o["volume"], gravity_m_per_s2=o["gravity"], tol=o["tol"],
         models=list(o["models"]), eos=o["eos"], ideal_eos=o["ideal_eos"],
         footprint=o["footprint"], normalise=o["normalise_label"], k=o["k"],
+        flag_regime_changes=o["flag_regime_changes"],
         measured=_measured_name(o["measured"]),
         measured_source=(str(meas["source"].iloc[0]) if meas is not None and "source" in meas
                          else ""),
@@ -837,7 +1121,17 @@ def _meta(tab, ctx, mv, meas, o, tests):
         ideal_gamma_lv_source=str(tab["gamma_lv_ideal_source"].iloc[0]),
         ideal_gamma_sl_source=str(tab["gamma_sl_ideal_source"].iloc[0]),
         anomaly_tests=tests, n_points=len(tab), n_flagged=int(tab["flag"].sum()),
-        n_unconverged=int((~tab["converged_ideal"] | ~tab["converged_sim"]).sum()))
+        n_unconverged=int(((~tab["converged_ideal"] | ~tab["converged_sim"]) & ~_regime_result(tab)).sum()),
+        n_regime_results=int(_regime_result(tab).sum()))
+
+
+def _regime_result(tab):
+    """Rows whose simulated drop is a result of the groove model, not a failure: the
+    footprint wicks or falls in the gap of a regime change."""
+    if "regime" not in tab:
+        return np.zeros(len(tab), dtype=bool)
+    r = tab["regime"].astype(str)
+    return (r.eq("wicks") | r.str.startswith("regime gap")).to_numpy()
 
 
 def _substrate_for(substrate, surface):

@@ -85,7 +85,16 @@ def summarize(table, *, width: int = 100) -> str:
             lines.append(_wrap(f"  {r['percent']:g} %: {r['note']}", width))
         if len(noted) > len(shown):
             lines.append(f"  ... and {len(noted) - len(shown)} more (see the 'note' column)")
-    unconv = t[~(t["converged_ideal"].astype(bool) & t["converged_sim"].astype(bool))]
+    if "regime" in t:  # grooves: the model's regimes, wicking rows, regime changes
+        reg = t["regime"].astype(str)
+        lines.append("regimes (grooved model): " + "; ".join(
+            f"{r}: {', '.join(f'{p:g}' for p in t['percent'][reg == r])} %" for r in dict.fromkeys(reg)))
+        noted_r = t[t["regime_note"].astype(str) != ""] if "regime_note" in t else t.iloc[:0]
+        for _, r in noted_r.iterrows():
+            lines.append(_wrap(f"  {r['percent']:g} % (not flagged): {r['regime_note']}", width))
+    result_rows = t["regime"].astype(str).eq("wicks") | t["regime"].astype(str).str.startswith(
+        "regime gap") if "regime" in t else np.zeros(len(t), dtype=bool)
+    unconv = t[~(t["converged_ideal"].astype(bool) & t["converged_sim"].astype(bool)) & ~result_rows]
     lines.append("unconverged points: none" if unconv.empty else
                  "unconverged points: " + ", ".join(f"{p:g} %" for p in unconv["percent"]))
     return "\n".join(lines)

@@ -28,7 +28,9 @@ def add_parser(subparsers):
     p.add_argument("--measured", default=None,
                    help="CSV of measurements (sigma, contact angle, gamma_sl and/or diameters, "
                         "composition with its basis) or a bundled set name; 'none' for the "
-                        "model only (default: the bundled set of the system, if any)")
+                        "model only (default: the bundled set of the system, if any). With "
+                        "--surface grooved the footprints are diameter_parallel_mm and/or "
+                        "diameter_perpendicular_mm (or _m, _um; with _uncertainty columns)")
     p.add_argument("--T", default="298.15", help="temperature [K] (default 298.15)")
     p.add_argument("--volume", default="9uL", help="drop volume, SI or with unit (default 9uL)")
     p.add_argument("--basis", default="mole", help="composition basis: mole, mass or volume (default mole)")
@@ -47,6 +49,10 @@ def add_parser(subparsers):
                    help="first (default: by the diameter at the lowest composition), max, mean, "
                         "last, none, or a diameter [m]")
     p.add_argument("--k", type=float, default=3.0, help="anomaly threshold [standard deviations]")
+    p.add_argument("--flag-regime-changes", action="store_true",
+                   help="grooved: also flag sign changes at rows at a change of the groove "
+                        "model's regime (column regime_change; default: reported in "
+                        "regime_note, not flagged)")
     p.add_argument("--method", default="auto", help="solver tier: auto, cap, axisym, mesh")
     p.add_argument("--tol", type=float, default=None,
                    help="solver tolerance, relative (default 1e-6 smooth, 1e-2 grooved)")
@@ -148,7 +154,8 @@ def run(args) -> int:
                 method=args.method, tol=args.tol,
                 gravity=gravity, normalise=normalise, k=args.k, scheduler=args.scheduler,
                 workers=args.workers, progress=not args.quiet,
-                checkpoint=out / "deviations.checkpoint.sqlite", fresh=args.fresh)
+                checkpoint=out / "deviations.checkpoint.sqlite", fresh=args.fresh,
+                flag_regime_changes=args.flag_regime_changes)
     finally:
         signal.signal(signal.SIGTERM, old_term)
     seen = []

@@ -20,6 +20,9 @@ Measured quantities (at least one; empty cells are missing values, NaN in the ou
     ``gamma_sl_N_per_m`` / ``gamma_sl_mN_per_m`` -> ``gamma_sl_N_per_m``;
     ``contact_angle_deg``; ``diameter_m`` / ``diameter_mm`` / ``diameter_um`` ->
     ``diameter_m`` (drop or pore; say which in an optional ``diameter_kind`` column);
+    on grooved (or striped) substrates the footprint's extents along and across the grooves,
+    ``diameter_parallel_m`` / ``_mm`` / ``_um`` -> ``diameter_parallel_m`` and
+    ``diameter_perpendicular_m`` / ``_mm`` / ``_um`` -> ``diameter_perpendicular_m``;
     ``volume_m3`` / ``volume_uL`` -> ``volume_m3``. Each may have an uncertainty column
     ``<name>_uncertainty`` in the same unit (e.g. ``sigma_mN_per_m_uncertainty``), which
     comes out as ``<SI name>_uncertainty``.
@@ -65,6 +68,12 @@ _QUANT = {
     "diameter_m": ("diameter_m", 1.0, (0.0, None, True)),
     "diameter_mm": ("diameter_m", 1e-3, (0.0, None, True)),
     "diameter_um": ("diameter_m", 1e-6, (0.0, None, True)),
+    "diameter_parallel_m": ("diameter_parallel_m", 1.0, (0.0, None, True)),
+    "diameter_parallel_mm": ("diameter_parallel_m", 1e-3, (0.0, None, True)),
+    "diameter_parallel_um": ("diameter_parallel_m", 1e-6, (0.0, None, True)),
+    "diameter_perpendicular_m": ("diameter_perpendicular_m", 1.0, (0.0, None, True)),
+    "diameter_perpendicular_mm": ("diameter_perpendicular_m", 1e-3, (0.0, None, True)),
+    "diameter_perpendicular_um": ("diameter_perpendicular_m", 1e-6, (0.0, None, True)),
     "volume_m3": ("volume_m3", 1.0, (0.0, None, True)),
     "volume_uL": ("volume_m3", 1e-9, (0.0, None, True)),
 }

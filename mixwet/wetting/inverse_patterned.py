@@ -71,7 +71,7 @@ from .scene import STANDARD_GRAVITY, Scene
 from .substrate import Grooved, Striped
 
 __all__ = ["patterned_angle_from_footprint", "PatternedFootprintResult", "theta_domain",
-           "THETA_RANGE_PATTERNED", "PROBE_STEP"]
+           "THETA_RANGE_PATTERNED", "PROBE_STEP", "regime_of"]
 
 THETA_RANGE_PATTERNED = (5.0, 120.0)  # [deg]
 PROBE_STEP = 3.0                      # [deg], first slope probe
@@ -152,6 +152,10 @@ class PatternedFootprintResult:
     samples : tuple
         The forward solves: (theta_Y [deg], D_par [m], D_perp [m], area [m^2],
         error estimate [-], regime).
+    forward : DropResult or None
+        The forward solve at exactly ``contact_angle`` where the search evaluated it there
+        (Brent's answer is an evaluated point), else None: the drop the answer describes,
+        for reuse without a new solve.
     """
 
     contact_angle: float
@@ -178,6 +182,7 @@ class PatternedFootprintResult:
     forward_tol: float
     wall_time: float
     samples: tuple = field(default=(), repr=False)
+    forward: object = field(default=None, repr=False, compare=False)
 
     def to_dict(self) -> dict:
         """JSON-ready record with SI-suffixed keys."""
@@ -232,6 +237,28 @@ def _period(sub) -> float:
     return sub.pitch if isinstance(sub, Grooved) else sub.period
 
 
+def regime_of(r) -> str:
+    """The model branch of a forward solve: ``"wicks"`` (the grooves take the liquid),
+    ``"effective, <pinning state>"``, ``"explicit, <groove state>"``, ``"striped"`` or
+    ``"mesh"``; for a drop of another tier its tier name.
+
+    Parameters
+    ----------
+    r : DropResult
+
+    Examples
+    --------
+    >>> from mixwet import Scene, solve
+    >>> regime_of(solve(Scene(9e-9, 0.072, 60.0)))
+    'cap'
+    """
+    if r.spreads:
+        return "wicks" if r.extra.get("r_cos_theta_y") is not None else "spreads"
+    if r.tier != "mesh":
+        return str(r.tier)
+    return _regime(r)
+
+
 def _regime(r) -> str:
     if r.spreads:
         return "wicks"
@@ -244,10 +271,11 @@ def _regime(r) -> str:
 
 
 class _Sample:
-    __slots__ = ("theta", "values", "sigma", "err", "regime", "warnings", "converged")
+    __slots__ = ("theta", "values", "sigma", "err", "regime", "warnings", "converged", "result")
 
     def __init__(self, theta, r, q, caught):
         self.theta = theta
+        self.result = r
         self.converged = bool(r.converged)
         self.values = {k: float(getattr(r, f)) for k, f in _FIELD.items()}
         self.err = float(r.error_estimate)
@@ -454,7 +482,7 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         d = min(max(want, 1.0), 4.0 * last_step)
         tn = min(max(edge_t - d if down else edge_t + d, lo), hi)
         if tn == edge_t:                  # at the end of the range without a sign change
-            _unreachable(F, meas, lo, hi, sub, V, pts, failed)
+            _unreachable(F, meas, lo, hi, sub, V, pts, failed, down)
         # at an end of the range no neighbours: failed ends are costly and the search retreats
         got = _solve_near(F, tn, lo, hi, failed, None if tn in (lo, hi) else _NEIGHBOUR)
         if got is None:
@@ -503,8 +531,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     if below is None or above is None:
         below = above = F(theta)
     if below.regime != above.regime:
-        raise InputError(next(iter(meas)), next(iter(meas.values())),
-                         _gap_message(below, above, meas))
+        e = InputError(next(iter(meas)), next(iter(meas.values())),
+                       _gap_message(below, above, meas))
+        e.regime = f"regime gap: {below.regime} -> {above.regime}"
+        raise e
     regime = below.regime
     _check_monotone(cache, meas, regime, c, w, slopes)
     # sensitivities: local secants over the nearest solves that resolve the change (the
@@ -553,7 +583,8 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         misfit=float(chi2), misfit_dof=len(meas) - 1, at_jump=jump, regime=regime, tier="mesh",
         converged=bool(below.converged and above.converged), iterations=len(cache),
         forward_tol=ftol,
-        wall_time=time.perf_counter() - t0, samples=_rows(cache))
+        wall_time=time.perf_counter() - t0, samples=_rows(cache),
+        forward=cache[theta].result if theta in cache else None)
 
 
 def _solve_near(F, theta, lo, hi, failed, offset=_NEIGHBOUR):
@@ -629,9 +660,12 @@ def _range_text(s, meas):
     return ", ".join(f"{k} = {s.values[k]:.6g}" for k in meas)
 
 
-def _unreachable(F, meas, lo, hi, sub, V, pts, failed=()):
+def _unreachable(F, meas, lo, hi, sub, V, pts, failed=(), down=False):
     """InputError naming the footprints reached at the two ends of the searched range. An
-    end the mesh tier cannot solve is approached by halving (to _END_RESOLUTION)."""
+    end the mesh tier cannot solve is approached by halving (to _END_RESOLUTION). A footprint
+    beyond the lower end on grooves (``down``: the root lies below it) is one of the wicking
+    regime, and the error says so in its attribute ``regime = "wicks"`` (a deviation analysis
+    reports that row as wicking, not as failed)."""
     solved = sorted(t for t, _ in pts)
 
     def end(target, inner):
@@ -658,9 +692,13 @@ def _unreachable(F, meas, lo, hi, sub, V, pts, failed=()):
         notes.append(f"below theta_Y = {theta_domain(sub)[0]:.4g} deg the grooves approach "
                      f"wicking (r cos theta_Y >= 1 below {theta_domain(sub)[0] - _WICK_MARGIN:.4g}"
                      f" deg, r = {sub.roughness:.4g})")
-    raise InputError(k, meas[k], f"{ranges} (a {V:.3g} m^3 drop on this substrate at "
-                     f"theta_Y = {a.theta:.4g} deg: {_range_text(a, meas)}; at {b.theta:.4g} deg: "
-                     f"{_range_text(b, meas)}" + "".join(f"; {n}" for n in notes) + ")")
+    e = InputError(k, meas[k], f"{ranges} (a {V:.3g} m^3 drop on this substrate at "
+                   f"theta_Y = {a.theta:.4g} deg: {_range_text(a, meas)}; at {b.theta:.4g} deg: "
+                   f"{_range_text(b, meas)}" + "".join(f"; {n}" for n in notes) + ")")
+    wick_lo = theta_domain(sub)[0] if isinstance(sub, Grooved) else None
+    if down and wick_lo is not None and wick_lo > THETA_RANGE_PATTERNED[0] and a.theta <= wick_lo:
+        e.regime = "wicks"
+    raise e
 
 
 def _gap_message(below, above, meas):

@@ -1,0 +1,149 @@
+"""Grooved deviations on measured footprints: CSV columns, input checks, regimes and a
+SYNTHETIC seed-like set made from the forward model with a planted sign change.
+
+Every measured footprint here is SYNTHETIC (mixwet.analysis.synthetic: forward mesh solves at
+stated Young angles); no real grooved footprints of these liquids are available. Grooved mesh
+solves cost about 1 s each on the CD's grooves in the as-deposited regime (Young angles below
+~51 deg), so the seed-like test uses six compositions and tol 1e-2 (the grooved default); the
+full grid is timed by benchmarks/grooved_deviations_timing.py.
+"""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from mixwet import load_measured
+from mixwet.analysis.deviations import _flag_step, regime_changes, run_deviations
+from mixwet.cli import main
+from mixwet.errors import DataError, InputError
+
+HEADER = "x1_mole,T_K,diameter_parallel_mm,diameter_parallel_mm_uncertainty,diameter_perpendicular_um,diameter_perpendicular_um_uncertainty,source\n"
+
+
+def test_csv_parallel_perpendicular_columns_and_units(tmp_path):
+    p = tmp_path / "g.csv"
+    p.write_text(HEADER + "0.0,298.15,6.38,0.02,4644,20,SYNTHETIC\n1.0,298.15,8.13,,4859,,SYNTHETIC\n")
+    df = load_measured(p)
+    # mm -> m and um -> m (factors 1e-3, 1e-6); uncertainties in the column's own unit
+    assert df["diameter_parallel_m"].tolist() == pytest.approx([6.38e-3, 8.13e-3], rel=1e-12)
+    assert df["diameter_perpendicular_m"].tolist() == pytest.approx([4.644e-3, 4.859e-3], rel=1e-12)
+    assert df["diameter_parallel_m_uncertainty"].iloc[0] == pytest.approx(2e-5, rel=1e-12)
+    assert df["diameter_perpendicular_m_uncertainty"].iloc[0] == pytest.approx(2e-5, rel=1e-12)
+    assert math.isnan(df["diameter_parallel_m_uncertainty"].iloc[1])
+    # SI column names pass as they are
+    q = tmp_path / "si.csv"
+    q.write_text("x1_mole,T_K,diameter_parallel_m,diameter_perpendicular_m\n0.5,298.15,0.006,0.0045\n")
+    si = load_measured(q)
+    assert si["diameter_parallel_m"].iloc[0] == 0.006 and si["diameter_perpendicular_m"].iloc[0] == 0.0045
+
+
+def test_negative_diameter_names_the_column(tmp_path):
+    p = tmp_path / "neg.csv"
+    p.write_text("x1_mole,T_K,diameter_parallel_mm\n0.2,298.15,-6.0\n")
+    with pytest.raises(DataError) as e:
+        load_measured(p)
+    assert e.value.parameter.endswith("diameter_parallel_mm") or "diameter_parallel_mm" in str(e.value)
+
+
+def _frame(**cols):
+    base = {"x1": [0.0, 0.5, 1.0], "basis": "mole", "x1_mole": [0.0, 0.5, 1.0], "T_K": 298.15,
+            "source": "SYNTHETIC"}
+    base.update(cols)
+    return pd.DataFrame(base)
+
+
+def test_extents_on_a_smooth_surface_are_refused():
+    m = _frame(diameter_perpendicular_m=[4.6e-3, 4.7e-3, 4.8e-3])
+    with pytest.raises(InputError) as e:
+        run_deviations("methanol-ethanol", measured=m, surface="smooth")
+    assert e.value.parameter == "measured" and e.value.value == "diameter_perpendicular_m"
+    assert "surface='grooved'" in e.value.valid
+
+
+def test_one_flat_diameter_on_grooves_is_refused():
+    m = _frame(diameter_m=[6e-3, 6.5e-3, 7e-3])
+    with pytest.raises(InputError) as e:
+        run_deviations("methanol-ethanol", measured=m, surface="grooved")
+    assert e.value.parameter == "measured" and e.value.value == "diameter_m"
+    assert "diameter_parallel_m" in e.value.valid
+
+
+def test_cap_footprints_on_grooves_are_refused():
+    with pytest.raises(InputError) as e:
+        run_deviations("methanol-ethanol", [0.0, 1.0], surface="grooved", footprint="cap")
+    assert e.value.parameter == "footprint"
+
+
+def test_cli_refuses_flat_diameter_on_grooves(tmp_path, capsys):
+    p = tmp_path / "flat.csv"
+    p.write_text("x1_mole,T_K,diameter_mm\n0.0,298.15,6.0\n1.0,298.15,6.6\n")
+    rc = main(["deviations", "--system", "methanol-ethanol", "--surface", "grooved",
+               "--measured", str(p), "--out", str(tmp_path / "out"), "--no-figures", "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "diameter_m" in err and len(err.strip().splitlines()) == 1
+
+
+def test_regime_changes_marks_both_sides_of_a_change():
+    # closed form of the definition: a pair differing from its neighbour marks both rows
+    got = regime_changes(["g", "g", "g", "g"], ["d", "d", "wicks", "d"], [False, False, False, True])
+    assert got.tolist() == [False, True, True, True]
+
+
+def _flag_table(change_at):
+    # a sign change at 0.3 (index 2) against otherwise positive deviations
+    x = np.array([0.1, 0.2, 0.3, 0.4, 0.5])
+    y = np.array([0.02, 0.03, -0.03, 0.02, 0.01])
+    t = pd.DataFrame({"x1": x, "deviation_parallel_sim": y, "diameter_parallel_norm_sim": 1.0 + y,
+                      "by_construction": "", "regime": "effective, as-deposited",
+                      "regime_change": [i in change_at for i in range(5)],
+                      "error_estimate_ideal": 1e-4, "error_estimate_sim": 1e-4})
+    return t
+
+
+@pytest.mark.parametrize("count", [False, True])
+def test_a_sign_change_at_a_regime_change_is_flagged_only_on_request(count):
+    t = _flag_table(change_at={2})
+    _flag_step(t, {"deviation_parallel_sim": None}, {"k": 3.0, "tol": 1e-2, "flag_regime_changes": count})
+    assert t["flag"].tolist() == [False, False, count, False, False]
+    assert ("not counted" in t["regime_note"].iloc[2]) is (not count)
+    # away from a regime change the same sign change is flagged either way
+    t2 = _flag_table(change_at=set())
+    _flag_step(t2, {"deviation_parallel_sim": None}, {"k": 3.0, "tol": 1e-2, "flag_regime_changes": False})
+    assert t2["flag"].tolist() == [False, False, True, False, False]
+
+
+@pytest.mark.slow
+def test_seed_like_synthetic_grooved_set():
+    """SYNTHETIC: footprints of the forward model at Young angles on the ideal case's line
+    (46 deg pure ethanol, 41 deg pure methanol) plus 1 deg, minus 1 deg at 21 % (planted sign
+    change); 40 % given a wicking angle (30 deg: r cos = 1.08 on the CD's grooves, r = 1.25)."""
+    from mixwet.analysis.synthetic import synthetic_grooved_measured
+
+    m = synthetic_grooved_measured(percents=(0, 10, 21, 30, 40, 100), planted=(21,), wicking=(40,))
+    assert m["source"].str.startswith("SYNTHETIC").all()
+    truth = m["theta_young_assumed_deg"].to_numpy()
+    run = run_deviations("methanol-ethanol", measured=m.drop(columns=["theta_young_assumed_deg",
+                                                                       "planted_sign"]),
+                         substrate="polycarbonate", surface="grooved")
+    t = run.table
+    wick = t["percent"].to_numpy() == 40
+    # the wicking row is a result of the model, not a failure
+    assert t.loc[wick, "regime"].tolist() == ["wicks"]
+    assert "not a failure" in t.loc[wick, "note"].iloc[0] and "failed" not in t.loc[wick, "note"].iloc[0]
+    assert run.meta["n_unconverged"] == 0 and run.meta["n_regime_results"] == 1
+    # finite results at every other composition, for each extent and the aspect ratio
+    for col in ("deviation_parallel_measured", "deviation_perpendicular_measured",
+                "deviation_aspect_ratio_measured", "deviation_parallel_sim",
+                "contact_angle_footprint_deg"):
+        assert np.isfinite(t.loc[~wick, col]).all(), col
+    # the inverse recovers the Young angles the footprints were made at, within its bound
+    err = np.abs(t["contact_angle_footprint_deg"] - truth)[~wick]
+    assert (err <= t.loc[~wick, "contact_angle_footprint_error_deg"]).all()
+    # exactly the planted composition is flagged, on the parallel deviation among others
+    assert t.loc[t["flag"], "percent"].tolist() == [21.0]
+    assert "measured parallel deviation changes sign" in t.loc[t["flag"], "flag_reason"].iloc[0]
+    # the simulated drops were made from the footprints: same extents by construction
+    assert "difference_parallel" in run.meta["anomaly_tests"]
+    assert run.meta["anomaly_tests"]["difference_parallel"].startswith("not tested")
