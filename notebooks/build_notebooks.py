@@ -245,41 +245,92 @@ GROOVED = [
 The seed's second half repeats the analysis on microgrooved polycarbonate. Here the substrate is
 the catalogue's `grooved-polycarbonate` (CD-R pregroove: pitch 1.6 um, depth 200 nm, rectangular
 ridges; see `data/substrates.csv` for the sources). A millimetre drop on micrometre grooves is not
-axisymmetric: it stretches along the grooves. The mesh tier solves it with its effective
-anisotropic model (Wenzel factor across the grooves, pinning at groove edges), so each drop costs
-seconds, not milliseconds; the solver tolerance here is 1e-2.
+axisymmetric: it stretches along the grooves, so its footprint has two diameters, along
+(`parallel`) and across (`perpendicular`) the grooves. The mesh tier solves it with its effective
+anisotropic model (Wenzel factor along the grooves, pinning at groove edges across them), so each
+drop costs about a second, not milliseconds; the solver tolerance on grooves is 1e-2.
 
-The seed's grooved grid (0-100 % in steps of 10 plus 12-21 %) is the default for
-`surface="grooved"`; for methanol + ethanol on polycarbonate the equation of state gives complete
+Measured wetting drives both sides, as on smooth surfaces: each measured footprint (both
+diameters) goes through the groove-aware inverse, which fits one Young angle of the groove
+material to both, and the ideal line's ends come from the pure liquids' footprints. Without
+measured wetting, for methanol + ethanol on polycarbonate the equation of state gives complete
 wetting at every composition (see the smooth notebook), so there is nothing to mesh:"""),
-    ("code", SETUP),
+    ("code", SETUP + "\nfrom mixwet.analysis.synthetic import synthetic_grooved_measured"),
     ("code", 'me = mixwet.run_deviations("methanol-ethanol", T=298.15, substrate="polycarbonate",\n'
              '                           surface="grooved")\n'
              'print(summarize(me.table))'),
     ("md", """\
-## Water + methanol on the grooves (Vazquez 1995 tensions)
-The water-rich compositions, where drops are finite, at the measured compositions up to 16 mole %
-methanol. Points the mesh tier cannot solve (no convergence, or a scene its effective model does
-not treat) are listed in the summary and the `note` column with the reason; they are not
-replaced by numbers."""),
-    ("code", 'run = mixwet.run_deviations("methanol-water", [0.0, 0.029, 0.059, 0.09, 0.123, 0.158], 298.15,\n'
-             '                            substrate="polycarbonate", surface="grooved",\n'
-             '                            measured="vazquez1995-methanol-water", tol=1e-2)\n'
+## A SYNTHETIC grooved measured set (made here, not data)
+No measured footprints of methanol + ethanol on grooved polycarbonate are available to mixwet, so
+this set is **SYNTHETIC**, made by the forward model from these stated assumptions
+(`mixwet.analysis.synthetic`):
+
+* Young angles of the groove material: 46 deg for pure ethanol, 41 deg for pure methanol; the
+  mixtures' angles follow the seed's ideal case (gamma_sl on the mole-fraction line between the
+  pure liquids' gamma_sl) plus 1 deg, **minus** 1 deg at 21 % (a planted sign change of the
+  deviation from ideal);
+* the footprints are the forward model's at those angles (9 uL, gravity, 25 C, the non-ideal
+  gamma_lv); every angle stays in the model's as-deposited regime (below ~51 deg), where a solve
+  takes about a second;
+* 40 % is given a measured contact angle of 30 deg instead of a footprint: with the grooves'
+  roughness r = 1.25, r cos theta_Y = 1.08 >= 1, so the grooves wick the liquid (no drop).
+
+Six compositions keep this notebook quick; the seed's full grooved grid is timed by
+`benchmarks/grooved_deviations_timing.py`."""),
+    ("code", 'synthetic = synthetic_grooved_measured("methanol-ethanol", [0, 10, 21, 30, 40, 100],\n'
+             '                                       planted=[21], wicking=[40])\n'
+             'synthetic[["x1_mole", "diameter_parallel_m", "diameter_perpendicular_m", "contact_angle_deg",\n'
+             '           "theta_young_assumed_deg", "planted_sign"]]'),
+    ("md", """\
+## The seed's workflow on the SYNTHETIC set
+The inverse recovers each assumed angle within its error bound; the simulated drops are built
+from those angles (so they have the measured footprints by construction, and the
+simulated - measured differences are not tested), the ideal line from the two pure ones. The
+parallel, perpendicular and aspect-ratio deviations change sign exactly at the planted 21 %,
+and only 21 % is flagged. The wicking composition is a row with `regime` = `wicks`: a result of
+the groove model, not a failure. A sign change at a row next to a change of the model's regime
+(column `regime_change`) is reported in `regime_note` and not flagged unless asked
+(`flag_regime_changes=True`, or `--flag-regime-changes` on the command line)."""),
+    ("code", 'run = mixwet.run_deviations("methanol-ethanol", measured=synthetic.drop(\n'
+             '    columns=["theta_young_assumed_deg", "planted_sign"]), substrate="polycarbonate", surface="grooved")\n'
              'print(summarize(run.table))'),
-    ("code", 'run.table[["percent", "contact_angle_ideal_deg", "contact_angle_sim_deg", "diameter_ideal_m",\n'
-             '           "diameter_sim_m", "tier_sim", "deviation_sim", "note"]]'),
+    ("code", 'run.table[["percent", "contact_angle_footprint_deg", "contact_angle_footprint_error_deg", "regime",\n'
+             '           "regime_change", "deviation_parallel_measured", "deviation_perpendicular_measured",\n'
+             '           "deviation_aspect_ratio_measured", "flag"]].assign(\n'
+             '    assumed_deg=synthetic["theta_young_assumed_deg"].where(synthetic["contact_angle_deg"].isna()))'),
+    ("code", "figures.fig_deviation(run);"),
+    ("md", """\
+## Your measurements on grooves
+A CSV with the composition and its basis, the temperature and the footprint's two extents,
+`diameter_parallel_mm` and `diameter_perpendicular_mm` (or `_m`, `_um`; either or both; with
+`_uncertainty` columns in the same unit), enters as `measured=` with `surface="grooved"`, or
+`mixwet deviations --system methanol-ethanol --surface grooved --measured my.csv --out results/`.
+One plain `diameter_mm` is refused on grooves (it does not say which extent it is), and
+parallel/perpendicular diameters are refused on a smooth surface.
+
+## The forward model with the bundled data: water + methanol on the grooves (Vazquez 1995)
+The water-rich compositions, where drops are finite, at the measured compositions up to 16 mole %
+methanol, with the measured surface tensions and gamma_sl from the equation of state. Points the
+mesh tier cannot solve (no convergence, or a scene its effective model does not treat) are
+listed in the summary and the `note` column with the reason; they are not replaced by numbers."""),
+    ("code", 'bundled = mixwet.run_deviations("methanol-water", [0.0, 0.029, 0.059, 0.09, 0.123, 0.158], 298.15,\n'
+             '                                substrate="polycarbonate", surface="grooved",\n'
+             '                                measured="vazquez1995-methanol-water", tol=1e-2)\n'
+             'print(summarize(bundled.table))'),
+    ("code", 'bundled.table[["percent", "contact_angle_ideal_deg", "contact_angle_sim_deg", "diameter_ideal_m",\n'
+             '               "diameter_sim_m", "regime", "deviation_parallel_sim", "deviation_aspect_ratio_sim", "note"]]'),
     ("md", """\
 ## Drop shapes on the grooves (3-D, seed Figs. 10 and 11)
 Each panel is the finest mesh of one drop; the grooves run along x."""),
-    ("code", "figures.fig_drop_profiles(run);"),
+    ("code", "figures.fig_drop_profiles(bundled);"),
     ("md", """\
 ## gamma_sl, normalised diameter, deviation from ideal, energy and area (seed Figs. 9, 12, 13, 15)
 Same definitions as on the smooth surface; `base_diameter` is the mean of the extents parallel and
 perpendicular to the grooves."""),
-    ("code", "figures.fig_gamma_sl(run);"),
-    ("code", "figures.fig_normalised_diameter(run);"),
-    ("code", "figures.fig_deviation(run);"),
-    ("code", "figures.fig_energy_area(run);"),
+    ("code", "figures.fig_gamma_sl(bundled);"),
+    ("code", "figures.fig_normalised_diameter(bundled);"),
+    ("code", "figures.fig_deviation(bundled);"),
+    ("code", "figures.fig_energy_area(bundled);"),
 ]
 
 NOTEBOOKS = {
