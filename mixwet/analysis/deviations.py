@@ -899,8 +899,8 @@ def _normalise_step(tab, norm):
         tab["diameter_norm_measured"] = _normalise(D_m, norm, support)
         tab["deviation_measured"] = tab["diameter_norm_measured"] - tab["diameter_norm_ideal"]
         tab["difference"] = tab["diameter_norm_sim"] - tab["diameter_norm_measured"]
-    if "diameter_parallel_sim_m" in tab and "diameter_parallel_ideal_m" in tab:
-        _extent_deviations(tab, norm, support)
+    if "regime" in tab and "diameter_parallel_sim_m" in tab and "diameter_parallel_ideal_m" in tab:
+        _extent_deviations(tab, norm, support)  # grooves only (regime columns)
     return support
 
 

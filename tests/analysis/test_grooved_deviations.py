@@ -147,3 +147,33 @@ def test_seed_like_synthetic_grooved_set():
     # the simulated drops were made from the footprints: same extents by construction
     assert "difference_parallel" in run.meta["anomaly_tests"]
     assert run.meta["anomaly_tests"]["difference_parallel"].startswith("not tested")
+
+
+@pytest.mark.slow
+def test_cli_grooved_measured_csv_in_mm_and_um(tmp_path, capsys):
+    """The command line end to end on a SYNTHETIC grooved CSV (mm and um columns), figures
+    included; the checkpoint store keeps the groove-aware inverses (rerun solves nothing)."""
+    from mixwet.analysis.synthetic import synthetic_grooved_measured
+
+    m = synthetic_grooved_measured(percents=(0, 21, 100), planted=())
+    csv = tmp_path / "grooved.csv"
+    pd.DataFrame({"x1_mole": m["x1_mole"], "T_K": m["T_K"],
+                  "diameter_parallel_mm": m["diameter_parallel_m"] * 1e3,
+                  "diameter_perpendicular_um": m["diameter_perpendicular_m"] * 1e6,
+                  "source": m["source"]}).to_csv(csv, index=False)
+    out = tmp_path / "out"
+    argv = ["deviations", "--system", "methanol-ethanol", "--surface", "grooved", "--measured",
+            str(csv), "--out", str(out), "--formats", "png", "--quiet"]
+    assert main(argv) == 0, capsys.readouterr().err
+    t = pd.read_csv(out / "deviations.csv")
+    # the measured extents come back in SI, as written (mm x 1e-3, um x 1e-6)
+    assert t["diameter_parallel_measured_m"].to_numpy() == pytest.approx(
+        m["diameter_parallel_m"].to_numpy(), rel=1e-12)
+    assert t["regime"].str.startswith("effective").all()
+    assert np.isfinite(t["deviation_perpendicular_measured"]).all()
+    assert "regimes (grooved model)" in (out / "summary.txt").read_text()
+    assert any(out.glob("*.png"))
+    before = t.to_dict("list")
+    assert main(argv) == 0
+    again = pd.read_csv(out / "deviations.csv").to_dict("list")
+    assert again["contact_angle_footprint_deg"] == before["contact_angle_footprint_deg"]
