@@ -309,16 +309,19 @@ One plain `diameter_mm` is refused on grooves (it does not say which extent it i
 parallel/perpendicular diameters are refused on a smooth surface.
 
 ## The forward model with the bundled data: water + methanol on the grooves (Vazquez 1995)
-The water-rich compositions, where drops are finite, at the measured compositions up to 16 mole %
-methanol, with the measured surface tensions and gamma_sl from the equation of state. Points the
-mesh tier cannot solve (no convergence, or a scene its effective model does not treat) are
-listed in the summary and the `note` column with the reason; they are not replaced by numbers."""),
-    ("code", 'bundled = mixwet.run_deviations("methanol-water", [0.0, 0.029, 0.059, 0.09, 0.123, 0.158], 298.15,\n'
+The water-rich compositions, where drops are finite: four of the measured compositions up to 16
+mole % methanol (each Gibbs-pinned drop costs 6-25 s here, so only four), with the measured
+surface tensions and gamma_sl from the equation of state. The simulated drops change regime
+between 5.9 and 12.3 %, from Gibbs-pinned across the grooves to the as-deposited width, so those
+rows are `regime_change` rows. Points the mesh tier cannot solve, or solves short of its
+tolerance, are listed in the summary and the `note` column with the reason; they are not
+replaced by numbers."""),
+    ("code", 'bundled = mixwet.run_deviations("methanol-water", [0.0, 0.059, 0.123, 0.158], 298.15,\n'
              '                                substrate="polycarbonate", surface="grooved",\n'
              '                                measured="vazquez1995-methanol-water", tol=1e-2)\n'
              'print(summarize(bundled.table))'),
     ("code", 'bundled.table[["percent", "contact_angle_ideal_deg", "contact_angle_sim_deg", "diameter_ideal_m",\n'
-             '               "diameter_sim_m", "regime", "deviation_parallel_sim", "deviation_aspect_ratio_sim", "note"]]'),
+             '               "diameter_sim_m", "regime", "regime_change", "deviation_parallel_sim", "deviation_aspect_ratio_sim", "note"]]'),
     ("md", """\
 ## Drop shapes on the grooves (3-D, seed Figs. 10 and 11)
 Each panel is the finest mesh of one drop; the grooves run along x."""),
