@@ -177,3 +177,28 @@ def test_cli_grooved_measured_csv_in_mm_and_um(tmp_path, capsys):
     assert main(argv) == 0
     again = pd.read_csv(out / "deviations.csv").to_dict("list")
     assert again["contact_angle_footprint_deg"] == before["contact_angle_footprint_deg"]
+
+
+@pytest.mark.parametrize("regime, kind", [("wicks", "wicks"),
+                                          ("regime gap: a -> b", "regime gap"),
+                                          (None, "input")])
+def test_a_wicking_or_gap_footprint_is_a_result_value(monkeypatch, regime, kind):
+    # the groove-aware inverse marks an InputError of a footprint wider than any drop above
+    # the wicking bound (regime "wicks") or in a regime change's gap; the pipeline keeps it
+    # as a value of that kind (a result row), other input errors stay "input"
+    import mixwet.wetting.inverse as inv
+    from mixwet.analysis import deviation_inputs as di
+    from mixwet.analysis.deviations import _run_task
+    from mixwet.scenes import substrate_geometry
+
+    def fake(**kw):
+        e = InputError("diameter_parallel", kw["diameter_parallel"], "a reachable footprint")
+        if regime is not None:
+            e.regime = regime
+        raise e
+
+    monkeypatch.setattr(inv, "contact_angle_from_footprint", fake)
+    task = di.FootprintTask(9e-9, 0.022, None, 790.0, 9.80665, 0.034, 1e-2,
+                            diameter_parallel=0.02, substrate=substrate_geometry("grooved-polycarbonate"))
+    r = _run_task(task)
+    assert isinstance(r, di.SolveFailure) and r.kind == kind
