@@ -96,10 +96,12 @@ def test_round_trip_grooved_polycarbonate(theta):
 
 
 @pytest.mark.slow
-@pytest.mark.skip(reason="known bug (issue 15): since the striped observed-order estimate, each "
-                  "forward solve on this stripe takes 20-90 s and the inverse did not finish in "
-                  "9 min (it took 73-90 s before); make the patterned inverse's forward solves "
-                  "affordable, then run it again")
+@pytest.mark.skip(reason="too slow at the default tol (issue 15): one forward mesh solve on this "
+                  "stripe at theta_Y 50 deg takes 145 s at tol 1e-3 (9.3 s at 1e-2, measured "
+                  "2026-12-16 on the loaded 2-core machine) and the inverse needs about 6, so "
+                  "~15 min; at tol=1e-2 it finishes (47.5 s, 6 solves, 49.67 +- 12.8 deg) but its "
+                  "error bound from one diameter is then too wide to test much; run it again when "
+                  "striped forward solves are affordable at 1e-3")
 def test_round_trip_striped_one_diameter():
     sub = Striped(period=400e-6, width=100e-6, contact_angle=100.0)
     f = _forward(50.0, sub)
