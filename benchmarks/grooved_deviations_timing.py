@@ -3,8 +3,8 @@
 Run: ``python benchmarks/grooved_deviations_timing.py [--tol 1e-2] [--profile out.prof]``.
 
 The measured footprints are SYNTHETIC (:func:`mixwet.analysis.synthetic.synthetic_grooved_measured`:
-forward mesh solves at Young angles on the ideal case's line, 46 deg pure ethanol and 41 deg
-pure methanol, plus 1 deg, minus 1 deg at the planted 21 % and 90 %; the seed's second sign
+forward mesh solves at Young angles on the ideal case's line, by default 46 deg pure ethanol
+and 41 deg pure methanol (``--theta-ends``), plus 1 deg, minus 1 deg at the planted 21 % and 90 %; the seed's second sign
 change is at 100 %, the pure end, which is the ideal line's end by construction here). Making
 them is not timed; what is timed is what the user calls: ``run_deviations(..., measured=...,
 surface="grooved")`` over the seed's grooved grid (0-100 % in steps of 10 plus 12-21 %), both
@@ -22,6 +22,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--tol", type=float, default=None, help="solver tolerance (default: the grooved default)")
     p.add_argument("--profile", default=None, help="write a cProfile of the timed run here")
+    p.add_argument("--theta-ends", default="41,46",
+                   help="assumed Young angles [deg] of pure methanol, pure ethanol (default 41,46: "
+                        "the effective model's as-deposited regime, below ~51 deg)")
     a = p.parse_args(argv)
     import mixwet.wetting.solve as solve_mod
     from mixwet.analysis.deviations import run_deviations
@@ -31,7 +34,8 @@ def main(argv=None) -> int:
 
     warnings.simplefilter("ignore", MixwetWarning)
     t0 = time.perf_counter()
-    m = synthetic_grooved_measured(percents=seed_grid("grooved"), planted=(21, 90))
+    ends = tuple(float(v) for v in a.theta_ends.split(","))
+    m = synthetic_grooved_measured(percents=seed_grid("grooved"), planted=(21, 90), theta_ends=ends)
     t_make = time.perf_counter() - t0
     measured = m.drop(columns=["theta_young_assumed_deg", "planted_sign"])
 
