@@ -149,7 +149,13 @@ def deviations(system: str = "methanol-water", concentrations=None, T: float = 2
         ``diameter_ideal_uncertainty_m`` (common to all compositions); ``by_construction``
         (which series are zero by construction at that row, and why); ``flag``,
         ``flag_reason``, ``note``; for anisotropic (mesh-tier) drops also
-        ``diameter_parallel_*_m``, ``diameter_perpendicular_*_m``, ``aspect_ratio_*``.
+        ``diameter_parallel_*_m``, ``diameter_perpendicular_*_m``, ``aspect_ratio_*``. On
+        ``surface="grooved"`` also ``deviation_parallel_*``, ``deviation_perpendicular_*``,
+        ``deviation_aspect_ratio_*`` (sim; with measured extents also measured and the
+        ``difference_*``), the measured extents and the inverse's ``contact_angle_footprint_*``,
+        ``footprint_misfit``, and the regime columns ``regime``, ``regime_ideal``,
+        ``regime_sim``, ``regime_footprint``, ``footprint_at_jump``, ``regime_change``,
+        ``regime_note`` (see :func:`run_deviations`, ``flag_regime_changes``).
         ``table.attrs`` holds the run's metadata.
 
     Examples
