@@ -13,12 +13,8 @@ import numpy as np
 
 from ...errors import ConvergenceError
 
-__all__ = ["rings_for_tol", "next_rings", "extrapolate_levels", "estimate", "check_asymptotic"]
-
-# Measured (theta = 60 deg, V = 1, Bo 0 and 1): the n/2n extrapolated base radius has
-# relative error ~ 9e-5 at n = 8 and falls as n^-3.3; the error estimate runs up to 1.5x
-# the true error, hence the factor 1.5 so that the first try usually meets tol.
-_RICH_C, _RICH_P = 1.5 * 9e-5 * 8 ** 3.3, 3.3
+__all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate",
+           "extrapolate_levels", "estimate", "check_asymptotic", "observed_orders"]
 
 # Safety factor of the grid convergence index for two-grid estimates with an assumed order
 # (Roache, "Quantification of uncertainty in computational fluid dynamics", Annu. Rev. Fluid
@@ -29,16 +25,69 @@ _GCI_FS = 3.0
 _EST_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height", "lv_area",
              "contact_area", "energy", "pressure")
 
-
-# Below n1 = 20 (levels 10, 20, 40) the extrapolated apex height is not yet asymptotic: its
-# error can grow from the (n0, n1) to the (n1, n2) pair, and the GCI estimate was measured
-# up to 2.1x too small (theta = 90 deg, n1 = 12; theta = 30 deg, n1 = 16; Bo = 0, exact cap),
-# so automatic resolutions start at 20 rings; coarser meshes only when ``rings`` asks.
+# Floor of the resolution for substrates whose estimate law is not calibrated (grooves,
+# explicit and effective): there the levels 10/20/40 are the coarsest measured to be in the
+# asymptotic range. Flat and striped substrates plan from the calibrated law instead.
 _MIN_RINGS = 20
+# Old h^2 law of the n/2n extrapolated base radius (theta = 60 deg, Bo 0 and 1): 9e-5 at
+# n = 8, falling as n^-3.3, times 1.5; kept for the grooved floor above.
+_RICH_C, _RICH_P = 1.5 * 9e-5 * 8 ** 3.3, 3.3
+
+# Calibrated law of the error estimate E(n1) ~ A n1^-4 + B n1^-2 (levels n1/2, n1, 2 n1;
+# the n^-4 term is the pre-asymptotic part, the n^-2 one the apex height's remainder),
+# fitted per (theta, Bo) on n1 = 6..32 (benchmarks/calibrate_mesh_estimate.py, flat
+# substrate, V = 1, 30 scenes at theta 20-150 deg, Bo 0, 1, 5; the fit is within a factor
+# 1.9 of the measured estimate everywhere). Rows: theta [deg]; columns (A, B) at Bo = 0, 1, 5.
+_LAW_THETA = np.array([20.0, 40.0, 50.0, 70.0, 80.0, 100.0, 110.0, 130.0, 140.0, 150.0])
+_LAW_BOND = np.array([0.0, 1.0, 5.0])
+_LAW_A = np.array([[1.91, 1.43, 3.52], [2.10, 1.66, 1.95], [2.25, 1.80, 1.79],
+                   [2.84, 2.19, 1.87], [3.42, 2.45, 1.92], [9.29, 7.89, 1.80],
+                   [6.21, 5.36, 2.12], [9.32, 14.8, 2.83], [30.6, 15.5, 15.2],
+                   [101.0, 76.2, 12.2]])
+_LAW_B = np.array([[6.5e-3, 6.0e-3, 1.0e-2], [9.3e-3, 6.5e-3, 1.8e-3], [1.15e-2, 8.1e-3, 1.8e-3],
+                   [1.85e-2, 1.28e-2, 2.3e-3], [2.39e-2, 1.63e-2, 2.5e-3],
+                   [5.96e-2, 3.04e-2, 2.5e-3], [0.107, 4.94e-2, 2.8e-3],
+                   [0.374, 0.253, 2.25e-2], [0.371, 0.422, 0.169], [0.589, 0.184, 0.499]])
+# Striped substrates: the benchmark scene (stripes at 50 deg, period 3, width 1, V = 1,
+# Young angle 60 deg) had 1.0-2.4x the flat estimate at n1 = 8..24 (its own grid, same script)
+_LAW_STRIPED = 2.5
+# the plan aims at tol / _PLAN_MARGIN: the law under-predicts the estimate by up to 1.9x
+_PLAN_MARGIN = 1.5
+_MIN_PLAN_RINGS = 4
+
+
+def _law(theta_deg: float, bond: float) -> tuple[float, float]:
+    """(A, B) of the calibrated estimate law, log-linear in theta and piecewise linear in
+    Bo (clamped to the calibrated ranges 20-150 deg, 0-5)."""
+    th = min(max(float(theta_deg), _LAW_THETA[0]), _LAW_THETA[-1])
+    bo = min(max(float(bond), 0.0), _LAW_BOND[-1])
+    out = []
+    for tab in (_LAW_A, _LAW_B):
+        col = np.array([np.interp(th, _LAW_THETA, np.log(tab[:, j])) for j in range(3)])
+        out.append(float(np.exp(np.interp(bo, _LAW_BOND, col))))
+    return out[0], out[1]
+
+
+def predicted_estimate(n1: int, theta_deg: float, bond: float, substrate_kind: str = "flat"
+                       ) -> float:
+    """Error estimate [-] the calibrated law predicts for the levels n1/2, n1, 2 n1.
+
+    E(n1) = k (A n1^-4 + B n1^-2) with A, B from the calibration grid (theta, Bo) and k = 1
+    on flat substrates, 2.5 on striped ones.
+
+    Examples
+    --------
+    >>> round(predicted_estimate(16, 60.0, 0.0), 6)
+    9.6e-05
+    """
+    A, B = _law(theta_deg, bond)
+    k = _LAW_STRIPED if substrate_kind == "striped" else 1.0
+    n = float(n1)
+    return k * (A * n ** -4 + B * n ** -2)
 
 
 def rings_for_tol(tol: float) -> int:
-    """Middle ring count n1 (even, >= 20) whose n1/2n1 extrapolation meets ``tol`` [-].
+    """Middle ring count n1 (even, >= 20) for substrates without a calibrated law (grooves).
 
     Examples
     --------
@@ -49,19 +98,75 @@ def rings_for_tol(tol: float) -> int:
     return max(_MIN_RINGS, 2 * math.ceil(n / 2 - 1e-9))
 
 
-def next_rings(n1: int, err: float, tol: float) -> int:
+def _first_even(pred, tol, n_from, n_to):
+    """Smallest even n in [n_from, n_to] with pred(n) <= tol (n_to if none)."""
+    n = n_from + (n_from % 2)
+    while n < n_to and pred(n) > tol:
+        n += 2
+    return n
+
+
+def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = "flat") -> int:
+    """Middle ring count n1 (even) of the first try for a requested tolerance.
+
+    Flat and striped substrates: the smallest n1 >= 4 whose predicted estimate
+    (:func:`predicted_estimate`) is below tol / 1.5. Other substrates (grooves): the old
+    h^2 law with its 20-ring floor (:func:`rings_for_tol`).
+
+    Parameters
+    ----------
+    tol : float
+        Requested relative error [-].
+    theta_deg : float
+        Contact angle [deg] (Young angle of the scene).
+    bond : float
+        Bond number rho g V^(2/3) / gamma [-].
+    substrate_kind : {"flat", "striped", "grooved"}
+
+    Examples
+    --------
+    >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
+    (10, 20, 50)
+    """
+    if substrate_kind not in ("flat", "striped"):
+        return rings_for_tol(tol)
+    return _first_even(lambda n: predicted_estimate(n, theta_deg, bond, substrate_kind),
+                       tol / _PLAN_MARGIN, _MIN_PLAN_RINGS, 128)
+
+
+def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
+               bond: float = 0.0, substrate_kind: str = "flat") -> int:
     """Middle ring count of the next try when the estimate ``err`` [-] missed ``tol`` [-].
 
-    The slowest outputs (apex height, non-hexagonal families) fall as h^2: aim there with
-    15 % margin instead of doubling (at most doubling: a coarse estimate may be
-    pre-asymptotic and far too large).
+    With the scene (flat or striped): the calibrated law scaled to the measured estimate,
+    err / E_law(n1), is solved for tol / 1.5. Without it (grooves): the slowest outputs fall
+    as h^2, aim there with 15 % margin. Never more than doubling (a coarse estimate may be
+    pre-asymptotic and far too large), at least n1 + 2.
 
     Examples
     --------
     >>> next_rings(20, 1.2e-4, 1e-4), next_rings(20, 1.0, 1e-4)
     (26, 40)
+    >>> next_rings(8, 2e-3, 1e-3, 60.0, 0.0)
+    12
     """
-    return min(2 * n1, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
+    hi = 2 * n1
+    if theta_deg is None or substrate_kind not in ("flat", "striped"):
+        return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
+    scale = err / predicted_estimate(n1, theta_deg, bond, substrate_kind)
+    return _first_even(lambda n: scale * predicted_estimate(n, theta_deg, bond, substrate_kind),
+                       tol / _PLAN_MARGIN, n1 + 2, hi)
+
+
+def observed_orders(raw):
+    """Observed convergence order p = log2(d01 / d12) of each output from three levels
+    n/2, n, 2n (d01 = r_n - r_n/2, d12 = r_2n - r_n) [-]; NaN where the differences
+    change sign (oscillating) or vanish. Linear elements in the asymptotic range: p ~ 2."""
+    raw = np.asarray(raw, float)
+    d01, d12 = raw[1] - raw[0], raw[2] - raw[1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = np.log2(d01 / d12)
+    return np.where(np.isfinite(p), p, np.nan)
 
 
 def check_asymptotic(keys, best, raw, err, levels, scene):
@@ -96,7 +201,9 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=()):
     at n = 6..32 and 1.3x at n = 4 (benchmarks/bench_mesh.py, striped scene, against
     Evolver's limit).
     Diameters from the Fourier fit over all angles (flat substrates) average the spokes
-    out and keep the h^2 law."""
+    out and keep the h^2 law.
+    Outputs whose levels are not in the asymptotic range (observed order below 1 or
+    oscillating, :func:`observed_orders`) get at least their last raw change as estimate."""
     keys = list(sols[0]["vals"])
     raw = np.array([[sol["vals"][k] for k in keys] for sol in sols])   # (levels, keys)
     h = 1.0 / np.array(levels, float)
@@ -115,10 +222,11 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=()):
         # error n^2 * err drifts with n like h^2 log h, so the h^2 extrapolation leaves an
         # O(h^2)-like remainder) and for everything on circumference-adapted rings (theta
         # above ~100 deg: not self-similar, measured up to 3.4x the p = 3 estimate at
-        # theta = 150, Bo = 5). Valid in the asymptotic range only: see _MIN_RINGS.
+        # theta = 150, Bo = 5). Outside the asymptotic range see _not_asymptotic.
         hexa = all(sol.get("hex", True) for sol in sols)
         p = np.array([2.0 if (k == "height" or not hexa) else 3.0 for k in keys])
         err_vec = _GCI_FS * np.abs(best - rich(0, 1)) / (2.0 ** p - 1.0)
+        err_vec = np.maximum(err_vec, _not_asymptotic(raw, keys))
         A = np.stack([np.ones(3), h, h * h], 1)
         ang = np.linalg.solve(A, raw)[0]
         if log_keys:
@@ -137,6 +245,36 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=()):
         if k.startswith("contact_angle"):
             best[i] = ang[i]
     return keys, best, err_vec, raw
+
+
+# an output's levels count as converging like h^2 when their observed order is at least 1;
+# outputs whose last change is below a tenth of the largest relative change are not judged
+# (their differences sit near round-off or a zero crossing of the error coefficient)
+_MIN_ORDER = 1.0
+_SIGNIFICANT = 0.1
+
+
+def _not_asymptotic(raw, keys):
+    """Absolute error floor [same units as raw] of outputs whose three levels are not in the
+    asymptotic range: the last raw change |r_2n - r_n| where the observed order is below 1
+    or the changes oscillate, else 0.
+
+    Measured on the calibration grid (flat, theta 20-150 deg, Bo 0-5, n1 6-32): 7 % of the
+    scenes have such an output (Bo 5 at theta 20-50 and 140-150 deg, theta 150 deg at Bo
+    0-1); the grid convergence index alone was not wrong there, but it assumes an order that
+    these levels do not show."""
+    raw = np.asarray(raw, float)
+    d12 = np.abs(raw[2] - raw[1])
+    idx = [keys.index(k) for k in _EST_KEYS if k in keys]
+    scale = np.abs(raw[2])
+    rel = np.where(scale > 0, d12 / np.where(scale > 0, scale, 1.0), 0.0)
+    big = rel[idx].max() if idx else 0.0
+    p = observed_orders(raw)
+    out = np.zeros(raw.shape[1])
+    for i in idx:
+        if rel[i] >= _SIGNIFICANT * big and not p[i] >= _MIN_ORDER:
+            out[i] = d12[i]
+    return out
 
 
 def estimate(keys, best, err_vec):

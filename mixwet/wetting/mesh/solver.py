@@ -23,7 +23,7 @@ from .build import build_from_profile, cap_profile, cap_table, profile_table
 from .maintenance import maintain_quality
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
-from .richardson import check_asymptotic, estimate, extrapolate_levels, next_rings, rings_for_tol
+from .richardson import check_asymptotic, estimate, extrapolate_levels, next_rings, plan_rings, rings_for_tol
 from .wall import striped_wall, uniform_wall
 
 __all__ = ["solve_mesh", "rings_for_tol"]
@@ -191,7 +191,7 @@ def _groove_rings(scene, n1, delta=None):
     return explicit_resolution(scene, n1, delta)
 
 
-def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolate: bool = True,
+def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, extrapolate: bool = True,
                delta: float | None = None, gtol: float = 1e-10, maxiter: int = 60,
                grooves: str = "auto", _wall=None) -> DropResult:
     """Equilibrium drop by energy minimisation on a triangulated surface.
@@ -205,9 +205,10 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
     ----------
     scene : Scene
         A scalar scene (flat, striped or grooved substrate).
-    tol : float
-        Target relative error of the geometric outputs [-]; chooses the resolution.
-        Ignored if ``rings`` is given.
+    tol : float, optional
+        Target relative error of the geometric outputs [-]; chooses the resolution
+        (default 1e-4). With ``rings`` it only decides ``converged`` (estimate <= tol);
+        ``rings`` without ``tol`` asks for no tolerance, and ``converged`` is then True.
     rings : int, optional
         Ring count n1 of the middle mesh (the contact line has 6 n1 vertices when the
         contact angle is below about 100 deg), even, >= 4.
@@ -264,14 +265,17 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
         raise InputError("scene", "batch scene", "a scalar scene (solve_mesh solves one drop)")
     if scene.spreads:
         raise InputError("scene.spreads", True, "a partially wetting scene (finite angle)")
-    tol = float(in_range("tol", tol, 0, 1, lo_open=True, hi_open=True))
+    tol_asked = tol is not None or rings is None
+    tol = float(in_range("tol", 1e-4 if tol is None else tol, 0, 1, lo_open=True,
+                         hi_open=True))
     grooves = choice("grooves", grooves, ["auto", "explicit", "effective"])
     if rings is not None:
         if int(rings) != rings or rings < 4 or rings % 2:
             raise InputError("rings", rings, "an even integer >= 4")
         n1 = int(rings)
     else:
-        n1 = rings_for_tol(tol) if extrapolate else max(4, 2 * math.ceil(
+        n1 = plan_rings(tol, float(scene.contact_angle), float(scene.bond_number),
+                        _substrate_kind(scene, _wall)) if extrapolate else max(4, 2 * math.ceil(
             math.sqrt(0.25 / tol) / 2))
     L = float(scene.volume) ** (1.0 / 3.0)
     gamma = float(scene.surface_tension)
@@ -286,6 +290,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
             choice_ = auto_choice(scene)
             kw = dict(rings=rings, extrapolate=extrapolate, delta=delta, gtol=gtol,
                       maxiter=maxiter)
+            tol = tol if tol_asked else None
             more = {}
             if choice_["mode"] == "explicit" and effective_applies(scene):
                 try:
@@ -334,7 +339,7 @@ def solve_mesh(scene, tol: float = 1e-4, *, rings: int | None = None, extrapolat
                             else profile_table(*scene_d["profile"]))
         try:
             return _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
-                                 wextra, t0)
+                                 wextra, t0, tol_asked)
         except ConvergenceError:
             if i == len(kinds) - 1:
                 raise
@@ -352,7 +357,19 @@ def _one_family(sols, levels, scene_d, theta0):
             sols[n] = _level(scene_d, n, theta0, prev, force=True)
 
 
-def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma, wextra, t0):
+def _substrate_kind(scene, wall_override):
+    """"flat", "striped" or "grooved": which calibrated resolution law applies."""
+    sub = scene.substrate
+    if wall_override is None and (isinstance(sub, Flat) or (isinstance(sub, Grooved)
+                                                            and sub.depth == 0.0)):
+        return "flat"
+    if wall_override is None and isinstance(sub, Striped):
+        return "striped"
+    return "grooved"
+
+
+def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma, wextra, t0,
+                  tol_asked=True):
     max_rings = 256
     sols = {}
     while True:
@@ -383,7 +400,8 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         err = estimate(keys, best, err_vec)
         if err <= tol or rings is not None:
             break
-        n_new = next_rings(n1, err, tol)
+        n_new = next_rings(n1, err, tol, float(scene.contact_angle), float(scene.bond_number),
+                           _substrate_kind(scene, None))
         if 2 * n_new > max_rings:
             raise ConvergenceError(f"mesh error estimate {err:.2g} above tol = {tol:g} at the "
                                    f"finest allowed resolution ({max_rings} rings)", len(levels),
@@ -432,7 +450,8 @@ def _solve_levels(scene, scene_d, tol, n1, rings, extrapolate, theta0, L, gamma,
         lv_area=out["lv_area"] * L * L, volume=out["volume"] * L ** 3,
         contact_angle=0.5 * (apar + aper), energy=out["energy"] * Lg,
         pressure=out["pressure"] * gamma / L, tier="mesh", reason="requested",
-        converged=True, iterations=int(sum(extra["newton_iterations"])), error_estimate=err,
+        converged=bool(err <= tol or not tol_asked), iterations=int(sum(extra["newton_iterations"])),
+        error_estimate=err,
         wall_time=time.perf_counter() - t0, profile=profile, mesh=(fin["X"] * L, fin["T"].copy()),
         base_diameter_parallel=out["base_diameter_parallel"] * L,
         base_diameter_perpendicular=out["base_diameter_perpendicular"] * L,

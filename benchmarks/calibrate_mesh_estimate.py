@@ -1,0 +1,117 @@
+"""Calibration of the mesh tier's error estimate (mixwet.wetting.mesh.richardson).
+
+Solves drops at fixed middle ring counts n1 (levels n1/2, n1, 2 n1) over a grid of scenes
+and writes, per scene, ring count and output, the three raw level values, the extrapolated
+value, the reference and the true relative error, to a CSV table (default
+``speed_grid.csv``). The estimate's constants in richardson.py were fitted on this table.
+
+References: the exact spherical cap (mixwet.wetting.cap.cap_geometry) at Bo = 0; the
+axisymmetric Young-Laplace tier at tol 1e-10 for gravity on flat substrates; for the
+striped scene a solve at n1 = 64 extrapolated (its own estimate is stated in the table).
+
+The calibration angles (20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg) differ from the
+angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
+
+Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check]``
+(``--check``: the held-out grid of the tests' angles and Bond numbers)
+(about 5 minutes for the flat grid on a 2-core machine).
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+import time
+
+from mixwet.wetting.axisym import solve_axisym
+from mixwet.wetting.cap import cap_geometry
+from mixwet.wetting.mesh import solve_mesh
+from mixwet.wetting.scene import Scene
+from mixwet.wetting.substrate import Striped
+
+KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height", "lv_area",
+        "contact_area", "energy", "pressure")
+THETAS = (20.0, 40.0, 50.0, 70.0, 80.0, 100.0, 110.0, 130.0, 140.0, 150.0)
+BONDS = (0.0, 1.0, 5.0)
+# held-out check: the tests' angles and Bond numbers (V = 1 and 2 at rho g / gamma = 1)
+CHECK_THETAS = (30.0, 60.0, 90.0, 120.0)
+CHECK_BONDS = (0.0, 1.0, 2.0 ** (2.0 / 3.0))
+RINGS = (4, 6, 8, 10, 12, 16, 24, 32)
+
+
+def _reference(sc):
+    if sc.bond_number == 0:
+        g = cap_geometry(1.0, float(sc.contact_angle))
+        d = float(g["base_diameter"])
+        return {"base_diameter_parallel": d, "base_diameter_perpendicular": d,
+                "height": float(g["height"]), "lv_area": float(g["lv_area"]),
+                "contact_area": float(g["contact_area"]),
+                "energy": float(g["surface_energy_per_tension"]),
+                "pressure": 2.0 / float(g["radius_of_curvature"])}
+    ax = solve_axisym(sc, tol=1e-10)
+    return {"base_diameter_parallel": ax.base_diameter,
+            "base_diameter_perpendicular": ax.base_diameter, "height": ax.height,
+            "lv_area": ax.lv_area, "contact_area": ax.contact_area, "energy": ax.energy,
+            "pressure": ax.pressure}
+
+
+def _rows(label, theta, bond, sc, ref, rings):
+    out = []
+    for n1 in rings:
+        t = time.perf_counter()
+        try:
+            r = solve_mesh(sc, rings=n1)
+        except Exception as e:  # noqa: BLE001 - a failed level is a row of the table
+            out.append(dict(scene=label, theta=theta, bond=bond, n1=n1, key="FAILED",
+                            note=type(e).__name__))
+            continue
+        wt = time.perf_counter() - t
+        best = {"base_diameter_parallel": r.base_diameter_parallel,
+                "base_diameter_perpendicular": r.base_diameter_perpendicular,
+                "height": r.height, "lv_area": r.lv_area, "contact_area": r.contact_area,
+                "energy": r.energy, "pressure": r.pressure}
+        for k in KEYS:
+            raw = r.extra["raw"][k]
+            out.append(dict(scene=label, theta=theta, bond=bond, n1=n1, key=k,
+                            levels="/".join(map(str, r.extra["levels"])),
+                            vertices="/".join(map(str, r.extra["vertices"])),
+                            raw0=repr(raw[0]), raw1=repr(raw[1]), raw2=repr(raw[2]),
+                            best=repr(best[k]), ref=repr(ref[k]),
+                            true=abs(best[k] / ref[k] - 1.0), est=r.error_estimate,
+                            wall=round(wt, 4), note=""))
+        print(label, theta, bond, n1, r.error_estimate, wt, flush=True)
+    return out
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    path = next((a for a in argv if a.endswith(".csv")), "speed_grid.csv")
+    rows = []
+    if "--striped" in argv:
+        sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+                   substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
+        fine = solve_mesh(sc, rings=64)
+        ref = {"base_diameter_parallel": fine.base_diameter_parallel,
+               "base_diameter_perpendicular": fine.base_diameter_perpendicular,
+               "height": fine.height, "lv_area": fine.lv_area,
+               "contact_area": fine.contact_area, "energy": fine.energy,
+               "pressure": fine.pressure}
+        print("striped reference estimate", fine.error_estimate, flush=True)
+        rows += _rows("striped", 60.0, 0.0, sc, ref, (4, 6, 8, 12, 16, 24))
+    else:
+        check = "--check" in argv
+        for bond in CHECK_BONDS if check else BONDS:
+            for theta in CHECK_THETAS if check else THETAS:
+                sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=theta,
+                           density=bond, gravity=1.0)
+                rows += _rows("flat", theta, bond, sc, _reference(sc), RINGS)
+    fields = ["scene", "theta", "bond", "n1", "key", "levels", "vertices", "raw0", "raw1",
+              "raw2", "best", "ref", "true", "est", "wall", "note"]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fields)
+        w.writeheader()
+        w.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,108 @@
+"""The mesh tier chooses its resolution for the asked tol, and its estimate is tight.
+
+Held-out scenes: the estimate law in mixwet.wetting.mesh.richardson was calibrated on the
+angles 20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg (benchmarks/calibrate_mesh_estimate.py);
+these tests use 30, 60 and 90 deg. References: the exact spherical cap
+(mixwet.wetting.cap.cap_geometry, closed form) at Bo = 0 and the axisymmetric Young-Laplace
+tier (mixwet.wetting.axisym.solve_axisym at tol 1e-11, 1e-7 of the tolerances checked) at
+rho g / gamma = 1, V = 1.
+"""
+
+import statistics
+
+import pytest
+
+from mixwet.wetting.axisym import solve_axisym
+from mixwet.wetting.cap import cap_geometry
+from mixwet.wetting.mesh import solve_mesh
+from mixwet.wetting.mesh.richardson import next_rings, plan_rings, predicted_estimate
+from mixwet.wetting.scene import Scene
+
+FIELDS = ("base_diameter", "height", "lv_area", "contact_area", "energy", "pressure")
+
+
+def _scene(theta, bond):
+    return Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=bond,
+                 gravity=1.0)
+
+
+def _reference(theta, bond):
+    if bond == 0.0:
+        g = cap_geometry(1.0, theta)
+        return {"base_diameter": float(g["base_diameter"]), "height": float(g["height"]),
+                "lv_area": float(g["lv_area"]), "contact_area": float(g["contact_area"]),
+                "energy": float(g["surface_energy_per_tension"]),
+                "pressure": 2.0 / float(g["radius_of_curvature"])}
+    ax = solve_axisym(_scene(theta, bond), tol=1e-11)
+    return {k: getattr(ax, k) for k in FIELDS}
+
+
+def _worst(r, ref):
+    return max(abs(getattr(r, k) / ref[k] - 1.0) for k in FIELDS)
+
+
+CASES = [(30.0, 0.0, 1e-3), (60.0, 0.0, 1e-3), (90.0, 0.0, 1e-3),
+         (30.0, 1.0, 1e-3), (60.0, 1.0, 1e-3), (90.0, 1.0, 1e-3),
+         (30.0, 1.0, 1e-4), (60.0, 1.0, 1e-4), (90.0, 1.0, 1e-4)]
+
+
+@pytest.fixture(scope="module")
+def solved():
+    return [(c, solve_mesh(_scene(c[0], c[1]), tol=c[2]), _reference(c[0], c[1]))
+            for c in CASES]
+
+
+def test_estimate_safe_and_tol_honoured(solved):
+    for (theta, bond, tol), r, ref in solved:
+        err = _worst(r, ref)
+        assert r.converged and err <= r.error_estimate <= tol, (theta, bond, tol, err,
+                                                                r.error_estimate)
+
+
+def test_estimate_tight(solved):
+    # measured on these scenes: true / estimate 0.15-0.44, median 0.29 (the worst output
+    # against the one estimate); bounds with a factor ~1.5 of margin
+    ratios = [_worst(r, ref) / r.error_estimate for _, r, ref in solved]
+    assert min(ratios) >= 0.1, ratios
+    assert statistics.median(ratios) >= 0.2, ratios
+
+
+def test_answer_near_tol(solved):
+    # asked for 1e-3, answered at 1e-3: the estimate within a factor 4 of tol (measured
+    # 0.31-0.81 of it), not the 20-ring floor's 5e-5
+    for (_, _, tol), r, _ in solved:
+        if tol == 1e-3:
+            assert r.error_estimate >= 0.25 * tol, r.error_estimate
+
+
+def test_unconverged_when_estimate_misses_tol():
+    # a fixed coarse resolution cannot meet 1e-6: the result says so
+    r = solve_mesh(_scene(60.0, 0.0), tol=1e-6, rings=4)
+    assert r.error_estimate > 1e-6 and not r.converged
+
+
+def test_resolution_shrinks_with_looser_tol():
+    sc = _scene(90.0, 1.0)
+    levels = [solve_mesh(sc, tol=t).extra["levels"][1] for t in (1e-2, 1e-3, 1e-4)]
+    assert levels[0] < levels[1] < levels[2], levels
+    plans = [plan_rings(t, 90.0, 1.0) for t in (1e-2, 1e-3, 1e-4, 1e-5)]
+    assert plans == sorted(plans) and plans[0] < plans[-1], plans
+
+
+@pytest.mark.parametrize("theta, bond", [(30.0, 0.0), (90.0, 1.0), (145.0, 3.0)])
+@pytest.mark.parametrize("tol", [1e-2, 1e-3, 1e-4])
+def test_plan_is_the_smallest_meeting_the_law(theta, bond, tol):
+    n = plan_rings(tol, theta, bond)
+    assert n % 2 == 0 and n >= 4
+    assert predicted_estimate(n, theta, bond) <= tol / 1.5 or n == 128
+    if n > 4:
+        assert predicted_estimate(n - 2, theta, bond) > tol / 1.5
+
+
+def test_next_rings_aims_at_tol_and_at_most_doubles():
+    n = next_rings(8, 2e-3, 1e-3, 60.0, 0.0)
+    assert 8 < n <= 16
+    # the law scaled to the measured miss meets tol / 1.5 at n
+    scale = 2e-3 / predicted_estimate(8, 60.0, 0.0)
+    assert scale * predicted_estimate(n, 60.0, 0.0) <= 1e-3 / 1.5
+    assert next_rings(8, 1.0, 1e-5, 60.0, 0.0) == 16
