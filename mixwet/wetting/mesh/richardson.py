@@ -13,7 +13,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 
-__all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate",
+__all__ = ["rings_for_tol", "plan_rings", "cap_base_radius", "next_rings", "predicted_estimate",
            "extrapolate_levels", "estimate", "check_asymptotic", "observed_orders"]
 
 # Safety factor of the grid convergence index for two-grid estimates with an assumed order
@@ -106,11 +106,37 @@ def _first_even(pred, tol, n_from, n_to):
     return n
 
 
-def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = "flat") -> int:
+# Striped substrates: at least this many contact-line vertices per stripe period on the
+# middle level. Measured (1 uL, theta 60 deg, Bo 1, stripes at 75 deg, period 0.5 mm, width
+# fraction 0.5, 12.5 periods along the line; against a 48-ring solve): the estimate missed
+# the change by 1.0x and 1.4x at 12 and 16 rings (5.8 and 7.7 vertices per period) and held
+# (true/estimate 0.13) at 24 rings (11.5); the benchmark scene (2.1 periods) holds from 4.
+_LINE_VERTICES_PER_PERIOD = 11.5
+
+
+def cap_base_radius(theta_deg: float) -> float:
+    """Base radius [-] of the spherical cap of unit volume at contact angle theta_deg [deg]:
+    a = R sin(theta), V = pi R^3 (2 - 3 cos(theta) + cos(theta)^3) / 3 = 1.
+
+    Examples
+    --------
+    >>> round(cap_base_radius(60.0), 10)   # surface-evolver.md: a = 0.9974575453
+    0.9974575453
+    """
+    t = math.radians(float(theta_deg))
+    c = math.cos(t)
+    R = (3.0 / (math.pi * (2.0 - 3.0 * c + c ** 3))) ** (1.0 / 3.0)
+    return R * math.sin(t)
+
+
+def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = "flat",
+               period: float | None = None) -> int:
     """Middle ring count n1 (even) of the first try for a requested tolerance.
 
     Flat and striped substrates: the smallest n1 >= 4 whose predicted estimate
-    (:func:`predicted_estimate`) is below tol / 1.5. Other substrates (grooves): the old
+    (:func:`predicted_estimate`) is below tol / 1.5; on stripes of ``period`` (scaled by
+    V^(1/3)) also at least 11.5 contact-line vertices (6 n1 on the line) per period along
+    the cap's contact line, 2 pi a / period periods. Other substrates (grooves): the old
     h^2 law with its 20-ring floor (:func:`rings_for_tol`).
 
     Parameters
@@ -122,6 +148,8 @@ def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = 
     bond : float
         Bond number rho g V^(2/3) / gamma [-].
     substrate_kind : {"flat", "striped", "grooved"}
+    period : float, optional
+        Stripe period over V^(1/3) [-] (striped substrates).
 
     Examples
     --------
@@ -130,8 +158,12 @@ def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = 
     """
     if substrate_kind not in ("flat", "striped"):
         return rings_for_tol(tol)
+    lo = _MIN_PLAN_RINGS
+    if substrate_kind == "striped" and period:
+        periods = 2.0 * math.pi * cap_base_radius(theta_deg) / float(period)
+        lo = max(lo, 2 * math.ceil(_LINE_VERTICES_PER_PERIOD * periods / 12.0 - 1e-9))
     return _first_even(lambda n: predicted_estimate(n, theta_deg, bond, substrate_kind),
-                       tol / _PLAN_MARGIN, _MIN_PLAN_RINGS, 128)
+                       tol / _PLAN_MARGIN, lo, max(lo, 128))
 
 
 def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,

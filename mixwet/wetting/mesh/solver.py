@@ -275,8 +275,9 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         n1 = int(rings)
     else:
         n1 = plan_rings(tol, float(scene.contact_angle), float(scene.bond_number),
-                        _substrate_kind(scene, _wall)) if extrapolate else max(4, 2 * math.ceil(
-            math.sqrt(0.25 / tol) / 2))
+                        _substrate_kind(scene, _wall),
+                        getattr(scene.substrate, "period", 0.0) / float(scene.volume) ** (1 / 3)
+                        ) if extrapolate else max(4, 2 * math.ceil(math.sqrt(0.25 / tol) / 2))
     L = float(scene.volume) ** (1.0 / 3.0)
     gamma = float(scene.surface_tension)
     groove, line_factor = None, 1.0
