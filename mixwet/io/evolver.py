@@ -205,10 +205,10 @@ def _start_mesh(scene, rings, delta=None):
                                float(wall_tension(1.0, float(scene.contact_angle))))
         theta0 = _wenzel_angle(scene)
     else:
-        from ..wetting.mesh.solver import wall_and_start
+        from ..wetting.mesh.substrates.chemical import chemical_problem
 
-        _, theta0, wextra = wall_and_start(scene, L, delta)
-        y0 = wextra.get("y0", 0.0)
+        problem = chemical_problem(scene, delta)
+        theta0, y0 = problem.start_angle, problem.y0
     r, z, _ = cap_profile(theta0, 1.0)
     m = build_from_profile(r, z, int(rings))
     if y0:

@@ -257,7 +257,7 @@ def test_evolver_runs_grooved_export_to_mixwets_answer(tmp_path, bond, depth, ri
     # mixwet's answer is Richardson-extrapolated with its own error estimate (measured
     # 6.5e-4 / 8.1e-4 / 5.6e-4 at tol 1e-3; the depth-0.05 case used to stall in Newton on
     # its tol-chosen 40-ring level and ran at rings = 16: the finer levels now start on the
-    # coarser solution, mesh.substrates.remesh). The tolerance per quantity is that
+    # coarser solution, mesh.topography.remesh_on). The tolerance per quantity is that
     # estimate plus twice Evolver's last change.
     # Measured agreement: energy 1.9e-6 / 3.0e-6 / 7.6e-7; d_par 6.9e-5 / 1.1e-4 / 3.5e-5;
     # d_perp 3.7e-6 / 3.6e-6 / 6.5e-8 (the three cases in order).

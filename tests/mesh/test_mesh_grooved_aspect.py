@@ -14,10 +14,10 @@ import pytest
 
 from mixwet.errors import InputError
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile
+from mixwet.wetting.mesh.levels import solve_problem
 from mixwet.wetting.mesh.quality import equiangulate, mesh_quality, triangle_quality
-from mixwet.wetting.mesh.solver import solve_mesh
 from mixwet.wetting.mesh.substrates.effective import (
-    band_wall,
+    band_problem,
     solve_grooved_effective,
     start_stretch_for_band,
 )
@@ -73,12 +73,11 @@ def test_rivulet_band_solves_valid_mesh(frac):
     from mixwet.wetting.mesh.build import cap_radius
     from mixwet.wetting.mesh.substrates.effective import _wenzel_cos
 
-    L = SCENE.volume ** (1 / 3)
     th_w = math.degrees(math.acos(_wenzel_cos(SCENE)))
     a_w = cap_radius(SCENE.volume, th_w) * math.sin(math.radians(th_w))
     b = frac * a_w
     st = start_stretch_for_band(b, a_w)
-    r = solve_mesh(SCENE, 1e-3, rings=8, _wall=(band_wall(SCENE, b, L), th_w, {"start_stretch": st}))
+    r = solve_problem(band_problem(SCENE, b, st), 1e-3, rings=8)
     q = r.extra["quality"]
     assert q["inverted"] == 0 and q["min_quality"] > 0.5
     rep = mesh_quality(*r.mesh)
@@ -93,8 +92,7 @@ def test_rivulet_band_solves_valid_mesh(frac):
 def test_main_job_case_converges_or_raises():
     """The 54.76 deg case of the grooved main job: converges now (it raised from the round
     start); the footprint is elongated along the grooves and the mesh valid."""
-    r = solve_grooved_effective(SCENE, 1e-2, lambda sc, t, w, **kw: solve_mesh(sc, t, _wall=w,
-                                                                               **kw))
+    r = solve_grooved_effective(SCENE, 1e-2)
     q = r.extra["quality"]
     # measured 0.68 on the finest mesh (0.10 before the edge flips)
     assert q["inverted"] == 0 and q["min_quality"] > 0.5
@@ -128,8 +126,7 @@ def test_low_wenzel_angle_keeps_deposited_width():
     sc = Scene(volume=9e-9, surface_tension=0.04721, contact_angle=48.21997878915469,
                density=SCENE.density, gravity=9.80665, substrate=SUB)
     with pytest.warns(Warning, match="rivulet"):
-        r = solve_grooved_effective(sc, 1e-2, lambda s, t, w, **kw: solve_mesh(s, t, _wall=w,
-                                                                               **kw))
+        r = solve_grooved_effective(sc, 1e-2)
     assert r.extra["pinning"].startswith("as-deposited")
     a_y = cap_radius(sc.volume, sc.contact_angle) * math.sin(math.radians(sc.contact_angle))
     # the band is a_Y snapped up to the next ridge edge (at most one pitch further)

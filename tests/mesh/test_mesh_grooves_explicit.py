@@ -12,8 +12,9 @@ from mixwet.wetting.mesh import solve_mesh
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile, cap_radius
 from mixwet.wetting.mesh.measure import mesh_quality
 from mixwet.wetting.mesh.newton import DropProblem, minimise
-from mixwet.wetting.mesh.substrates.grooves import GrooveSurface, remesh_on
+from mixwet.wetting.mesh.substrates.grooves import GrooveSurface
 from mixwet.wetting.mesh.substrates.rectangular import groove_state, rectangular_profile
+from mixwet.wetting.mesh.topography import remesh_on
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Flat, Grooved
 
@@ -221,7 +222,7 @@ def test_graded_mesh_family():
     # the line gets factor x 6 n vertices (here 6.7: ~200 grooves wide on 40 rings), the
     # interior stays as coarse as the uniform mesh, triangles stay near-equilateral
     # (measured min quality 0.47 / 0.47 on 20 / 40 rings)
-    from mixwet.wetting.mesh.substrates.graded import build_graded, grading_eps
+    from mixwet.wetting.mesh.graded import build_graded, grading_eps
 
     r, z, _ = cap_profile(57.0)
     e = grading_eps(r, z, 20, 6.7)

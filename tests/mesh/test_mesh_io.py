@@ -14,7 +14,7 @@ from mixwet.io.evolver import contact_line_extents, fe_text, line_edges_command,
 from mixwet.wetting.mesh import solve_mesh
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile
 from mixwet.wetting.mesh.newton import DropProblem
-from mixwet.wetting.mesh.solver import _wall_and_start
+from mixwet.wetting.mesh.substrates.chemical import chemical_problem
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Grooved, Striped
 
@@ -78,11 +78,11 @@ def test_evolver_energy_of_exported_mesh_matches(tmp_path):
     for scene, delta in ((FLAT_G, None), (STRIPED, None), (WIDE, WIDE_DELTA), (OFFSET, None)):
         fe = write_fe(scene, tmp_path / "s.fe", rings=6, delta=delta)
         (E_se, _), = _evolver(tmp_path, fe, _PRINT + "q\n", scene.bond_number > 0)
-        wall, th, wextra = _wall_and_start(scene, 1.0, delta)
-        r, z, _ = cap_profile(th)
+        pb = chemical_problem(scene, delta)
+        r, z, _ = cap_profile(pb.start_angle)
         m = build_from_profile(r, z, 6)
-        m.X[:, 1] += wextra.get("y0", 0.0)
-        pr = DropProblem(m.X, m.D, m.T, m.line, scene.bond_number, wall, 1.0)
+        m.X[:, 1] += pb.y0
+        pr = DropProblem(m.X, m.D, m.T, m.line, scene.bond_number, pb.wall, 1.0)
         assert E_se == pytest.approx(pr.parts(np.zeros(pr.N))["E"], rel=1e-9)
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from mixwet.errors import ConvergenceError
-from mixwet.wetting.mesh import maintenance, solver
+from mixwet.wetting.mesh import levels, maintenance
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile, stitch
 from mixwet.wetting.mesh.quality import mesh_quality
 from mixwet.wetting.mesh.solver import solve_mesh
@@ -34,7 +34,7 @@ def _without_maintenance(monkeypatch):
     """The solver as before maintenance existed: every level returned as converged."""
     def identity(prob, mesh, s, p, info, *a, **k):
         return prob, mesh, s, p, info, {"rebuilt": False}
-    monkeypatch.setattr(solver, "maintain_quality", identity)
+    monkeypatch.setattr(levels, "maintain_quality", identity)
 
 
 @pytest.mark.parametrize("sc, kw", [(_unit(60.0, Flat()), dict(tol=1e-3)),
@@ -184,8 +184,7 @@ def test_effective_band_is_stable_under_round_off(monkeypatch):
     from tests.mesh.test_mesh_grooved_aspect import SCENE
 
     def run(sc):
-        return solve_grooved_effective(sc, 1e-2, lambda s, t, w, **kw: solve_mesh(s, t, _wall=w,
-                                                                                  **kw))
+        return solve_grooved_effective(sc, 1e-2)
     a = run(SCENE)
     b = run(SCENE.replace(contact_angle=SCENE.contact_angle * (1 + 1e-12)))
     monkeypatch.setattr(newton, "_SPLU_OPTS", dict(permc_spec="MMD_AT_PLUS_A"))
@@ -234,9 +233,9 @@ def _effective_with(monkeypatch, spread, tol, est=3.5e-5):
     sub = substrate_geometry("grooved-polycarbonate")
     sc = Scene(volume=9e-9, surface_tension=0.022, contact_angle=70.0, density=785.0,
                substrate=sub)
-    monkeypatch.setattr(effective, "_solve_band", lambda solve, scene, t, wall, th_w, b, a_w,
-                        **o: _Fake(b, spread, est, sub.pitch))
-    return effective.solve_grooved_effective(sc, tol, None)
+    monkeypatch.setattr(effective, "_solve_band", lambda scene, t, b, a_w, **o:
+                        _Fake(b, spread, est, sub.pitch))
+    return effective.solve_grooved_effective(sc, tol)
 
 
 def test_effective_estimate_covers_an_uncertain_band_edge(monkeypatch):

@@ -9,7 +9,7 @@ from mixwet.errors import ConvergenceError, InputError
 from mixwet.wetting.mesh import solve_mesh
 from mixwet.wetting.mesh.build import build_from_profile, cap_profile
 from mixwet.wetting.mesh.newton import DropProblem, minimise
-from mixwet.wetting.mesh.solver import _wall_and_start
+from mixwet.wetting.mesh.substrates.chemical import chemical_problem
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Flat, Grooved, Striped
 
@@ -42,8 +42,9 @@ def test_striped_solution_is_a_local_minimum():
     # the projected Hessian at the converged point has no negative eigenvalue (besides
     # round-off), i.e. Newton found a minimum, not a saddle
     sc = _unit(60.0, Striped(period=0.5, width=0.25, contact_angle=75.0))
-    wall, th, _ = _wall_and_start(sc, 1.0, None)
-    r, z, _ = cap_profile(th)
+    pb = chemical_problem(sc)
+    wall = pb.wall
+    r, z, _ = cap_profile(pb.start_angle)
     m = build_from_profile(r, z, 6)
     pr = DropProblem(m.X, m.D, m.T, m.line, 0.0, wall, 1.0)
     s, p, _ = minimise(pr)
@@ -203,7 +204,7 @@ def test_explicit_and_effective_agree_along_the_grooves():
     # the advancing state, the explicit one the local minimum next to the Wenzel cap).
     # The explicit solve runs at tol 3e-3: its levels' pinned line positions make the raw
     # values oscillate by ~2e-3 between resolutions, which the error estimate now counts
-    # (substrates.grooves.observed_order_error), so tol 1e-3 takes 220 rings (30 s).
+    # (mesh.levels.observed_order_error), so tol 1e-3 takes 220 rings (30 s).
     sub = Grooved(pitch=0.09, depth=0.0135)
     ex = solve_mesh(_unit(70.0, sub), tol=3e-3, grooves="explicit")
     ef = solve_mesh(_unit(70.0, sub), tol=1e-3, grooves="effective")

@@ -54,11 +54,15 @@ import math
 import numpy as np
 
 from ....errors import ConvergenceError, InputError
+from ....physics import wall_tension
 from ...result import wicking_result
+from ..levels import solve_problem
+from ..problem import MeshProblem
 from ..wall import striped_wall
 
 __all__ = ["groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
-           "wicks", "wicking_result", "rivulet_limit_deg", "start_stretch_for_band"]
+           "wicks", "wicking_result", "rivulet_limit_deg", "start_stretch_for_band", "band_wall",
+           "band_problem"]
 
 _BARRIER = 0.999      # w / gamma outside the band: acos(-0.999) = 177.4 deg holds the line
 _LIMIT_CAP = 175.0
@@ -91,9 +95,14 @@ def edge_positions(sub, b: float) -> float:
     return j * p + off
 
 
+def _young_cos(scene) -> float:
+    """cos(theta_Y) [-] of the scene (Young: :func:`mixwet.physics.wall_tension`)."""
+    return -float(wall_tension(1.0, float(scene.contact_angle)))
+
+
 def _wenzel_cos(scene):
     sub = scene.substrate
-    c = sub.roughness * math.cos(math.radians(float(scene.contact_angle)))
+    c = sub.roughness * _young_cos(scene)
     if c <= -1.0:
         # no Wenzel angle: the liquid would leave the grooves (a Cassie state, not modelled)
         raise InputError("substrate", sub, "r cos theta_Y > -1 for the Wenzel model "
@@ -121,7 +130,7 @@ def wicks(scene) -> bool:
     >>> wicks(Scene(1e-9, 0.05, 30.0, substrate=sub)), wicks(Scene(1e-9, 0.05, 60.0, substrate=sub))
     (True, False)
     """
-    c = scene.substrate.roughness * math.cos(math.radians(float(scene.contact_angle)))
+    c = scene.substrate.roughness * _young_cos(scene)
     return c >= 1.0
 
 
@@ -187,11 +196,34 @@ def start_stretch_for_band(b: float, a_w: float) -> float:
     return max(1.0, a_w / b) ** _STRETCH_P
 
 
-def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
+def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
+                 maxiter: int = 60) -> MeshProblem:
+    """The mesh problem of the band |y| <= b [m]: the Wenzel wall inside, the barrier
+    outside (:func:`band_wall`), the start cap at the Wenzel angle stretched by
+    ``stretch`` [-] (:func:`start_stretch_for_band`; recorded as ``start_stretch``).
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> from mixwet.wetting.substrate import Grooved
+    >>> sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=70.0,
+    ...            substrate=Grooved(pitch=0.09, depth=0.0135))
+    >>> pb = band_problem(sc, 0.5, 1.2)
+    >>> th_w = math.degrees(math.acos(sc.substrate.roughness * math.cos(math.radians(70.0))))
+    >>> abs(pb.start_angle - th_w) < 1e-12, pb.record, pb.surface is None   # Wenzel angle
+    (True, {'start_stretch': 1.2}, True)
+    """
+    L = float(scene.volume) ** (1.0 / 3.0)
+    th_w = math.degrees(math.acos(_wenzel_cos(scene)))
+    return MeshProblem(scene, band_wall(scene, b, L), th_w, stretch=float(stretch),
+                       gtol=gtol, maxiter=int(maxiter), record={"start_stretch": stretch})
+
+
+def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
-    from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`, handed over as ``start_stretch``)
-    when it is narrow; if one start fails, stretches 8 % lower and higher and then the
-    round start are tried before the ConvergenceError is passed on."""
+    from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`) when it
+    is narrow; if one start fails, stretches 8 % lower and higher and then the round start
+    are tried before the ConvergenceError is passed on."""
     a = start_stretch_for_band(b, a_w)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
@@ -199,13 +231,15 @@ def _solve_band(solve, scene, tol, wall, th_w, b, a_w, **options):
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
     for i, st in enumerate(starts):
         try:
-            return solve(scene, tol, (wall, th_w, {"start_stretch": st}), **options)
+            return solve_problem(band_problem(scene, b, st, gtol=gtol, maxiter=maxiter), tol,
+                                 rings=rings, extrapolate=extrapolate)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
 
 
-def solve_grooved_effective(scene, tol, solve, **options):
+def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e-10,
+                            maxiter=60):
     """Drop on a grooved substrate through the effective model (see the module text).
 
     The mesh solves run at ``max(tol, TOL_FLOOR)``; the result is converged only if its
@@ -217,15 +251,17 @@ def solve_grooved_effective(scene, tol, solve, **options):
     can move the answer by whole edges. The model needs a base radius of at least 10
     pitches (else ConvergenceError).
 
-    ``solve(scene, tol, wall_override, **options)`` is the mesh solver; returns its
-    DropResult with ``extra`` holding the band half-width, the Wenzel angle and beta.
+    The driver of this model: every solve is a band problem (:func:`band_problem`) solved
+    by the level loop (:func:`..levels.solve_problem`); ``rings``, ``extrapolate``, ``gtol``
+    and ``maxiter`` as :func:`..solver.solve_mesh`. Returns the DropResult of the chosen
+    band with ``extra`` holding the band half-width, the Wenzel angle and beta.
     """
+    options = dict(rings=rings, extrapolate=extrapolate, gtol=gtol, maxiter=maxiter)
     sub = scene.substrate
     if wicks(scene):
         return wicking_result(scene)
     tol_asked = float(tol)
     tol = max(tol_asked, TOL_FLOOR)
-    L = float(scene.volume) ** (1.0 / 3.0)
     cw = _wenzel_cos(scene)
     th_w = math.degrees(math.acos(cw))
     lim = pinning_limit_deg(float(scene.contact_angle), sub)
@@ -234,14 +270,13 @@ def solve_grooved_effective(scene, tol, solve, **options):
     a_w = cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w))
 
     def theta_perp(b, t, rings=None):
-        wall = band_wall(scene, b, L)
         # coarse probes: levels n and 2n without extrapolation (the angle 2 raw_2n - raw_n,
         # linear in h), not n/2, n, 2n: the n/2 = 4-ring level of a rivulet is outside
         # the asymptotic range (measured at b = 0.35 a_W: 38.5 deg against 121.8 and 123.1
         # on 8 and 16 rings, and 127.5 deg for a start angle changed by 1e-3 deg; Newton
         # also fails on it first), and the three-level fit passed that noise on
         kw = dict(options, rings=rings, extrapolate=False) if rings else dict(options)
-        r = _solve_band(solve, scene, t, wall, th_w, b, a_w, **kw)
+        r = _solve_band(scene, t, b, a_w, **kw)
         return r.contact_angle_perpendicular, r
 
     if a_w < 10 * sub.pitch:
@@ -353,7 +388,7 @@ def solve_grooved_effective(scene, tol, solve, **options):
     else:
         refinement = "none (as deposited)" if deposited else "none (band does not bind)"
         b = edge_positions(sub, b_star)
-        r = _solve_band(solve, scene, tol, band_wall(scene, b, L), th_w, b, a_w, **options)
+        r = _solve_band(scene, tol, b, a_w, **options)
         band = {"angle_error_deg": _angle_error(r), "uncertain_edges": 0,
                 "per_edge": 0.0, "estimate": 0.0}
     quantum = 0.5 * sub.pitch / (2 * b)

@@ -17,19 +17,21 @@ All in the solver's scaled units (lengths in V^(1/3)).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from ....errors import InputError
+from ....physics import wall_tension
+from ...result import DropResult
+from ..levels import first_rings, solve_problem
+from ..problem import MeshProblem
 from ..wall import WallField
-from .remesh import remesh_on
 
-__all__ = ["GrooveSurface", "remesh_on", "check_start", "newton_budget", "remeshed_start", "no_maintenance",
-           "observed_order_error", "explicit_setup",
+__all__ = ["GrooveSurface", "explicit_problem", "solve_grooved_explicit", "auto_choice",
            "auto_mode", "effective_applies", "explicit_rings", "explicit_resolution",
-           "AUTO_EXPLICIT_PITCHES", "laid_on",
-           "solve_by_depth_continuation"]
+           "AUTO_EXPLICIT_PITCHES"]
 
 
 class GrooveSurface:
@@ -92,124 +94,6 @@ class GrooveSurface:
         return -self.A * self.k ** 2 * np.cos(self.k * y)
 
 
-# A level laid on the coarser level's solution starts next to its minimum: measured 3 to 9
-# Newton iterations on sinusoids (depth/pitch 0.02 to 0.3, theta_Y 30 to 120 deg, 20 to 224
-# rings), 6 to 23 on rectangular ridges (up to 7651 vertices). One that needs more than
-# this has left the branch (its mesh is folding, or its line vertices are hopping between
-# ridge edges): fail fast instead of spending the full budget (an iteration costs ~2 s
-# at 30000 vertices: measured 58 s for 30 futile iterations on rectangular ridges).
-_REMESHED_BUDGET = (30, 15)       # up to / above _LARGE vertices
-_LARGE = 10000
-# Smallest start-mesh quality (2 r_in / r_circ) worth a Newton solve: measured starts that
-# converged had >= 0.16; below (depth/pitch 0.3, theta_Y 60 deg, liquid fingers along the
-# valleys: 0.12 and 0.006) they folded within a few steps.
-_MIN_START_QUALITY = 0.1
-
-
-def newton_budget(maxiter: int, remeshed: bool, vertices: int = 0) -> int:
-    """Newton iterations allowed for a groove level [-] (see _REMESHED_BUDGET)."""
-    if not remeshed:
-        return int(maxiter)
-    return min(int(maxiter), _REMESHED_BUDGET[int(vertices > _LARGE)])
-
-
-def remeshed_start(mesh, coarse, groove, state):
-    """Start positions and move directions of a finer groove level laid on the solved
-    ``coarse`` level (:func:`.remesh.remesh_on`); a start whose triangles are already
-    near-degenerate is refused (:func:`check_start`)."""
-    X, D = remesh_on(mesh, coarse["X"], coarse["uv"])
-    check_start(X, mesh.T, D, dict(state, coarse_rings=coarse["n"]))
-    return X, D
-
-
-def check_start(X, T, D, state):
-    """Refuse a remeshed start whose triangles are already near-degenerate.
-
-    Raises
-    ------
-    ConvergenceError
-        With the start quality as residual and ``state`` (scene, rings) attached.
-    """
-    from ....errors import ConvergenceError
-    from ..measure import mesh_quality
-
-    q = mesh_quality(X, T, D)
-    if q["inverted"] or q["min_quality"] < _MIN_START_QUALITY:
-        raise ConvergenceError(
-            "explicit grooves: the coarser level's contact line is too contorted for a ring "
-            f"mesh (start quality {q['min_quality']:.3g} < {_MIN_START_QUALITY}; typically "
-            "liquid fingers along deep valleys, which a mesh star-shaped about the apex cannot "
-            "follow)", 0, float(q["min_quality"]), dict(state, quality=q))
-
-
-def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
-    """Raise the error estimate where the levels do not converge like h^2 (explicit grooves
-    and chemical stripes).
-
-    The solver's estimate assumes the h^2 law of linear elements. On grooves the contact
-    line follows terraces and steps whose positions can shift between levels, and the raw
-    values were measured to change by the same amount at every doubling (depth/pitch 0.2,
-    20 grooves wide: the base diameter along the grooves by 1.5e-3 per doubling from 56 to
-    224 rings), where an h^2 extrapolation means nothing. On stripes the line pins at the
-    smoothed stripe edges alike: the stability grid's striped case (stripes at 120 deg,
-    width/period 0.3, tol 1e-2) had an h^2 estimate of 9.7e-4 while the solve with twice
-    the rings differed by 1.7e-3 (contact area; this estimate: 4.5e-3). From the three levels
-    n/2, n, 2n with differences d01 = r_n - r_n/2 and d12 = r_2n - r_n the observed order
-    is p = log2(d01 / d12); where it falls below 2 the estimate becomes Roache's
-    three-grid GCI with that order, 1.25 |d12| / (2^p - 1) (p floored at 0.5), and for an
-    oscillating sequence (d01 d12 < 0) the larger difference. The estimate is only ever
-    raised, never lowered.
-
-    Parameters
-    ----------
-    raw : ndarray (3, K)
-        Raw values of the K outputs on the levels n/2, n, 2n.
-    err_vec : ndarray (K,)
-        The solver's estimate (absolute, same units as raw).
-    keys : list of str
-        Output names; the contact angles (O(h) by design) and the volume (exact) are left
-        alone.
-    skip : tuple of str
-        Further outputs left alone: those the solver already fits with their own law (the
-        spoke diameter, (1, h^2, h^2 ln h), whose estimate was measured 10-37x the true
-        error on the striped benchmark scene).
-    below : float
-        Raise only outputs whose observed order is below this (default: all). For stripes
-        1.5: a sequence near the h^2 law (measured p = 1.9 for the apex height of the
-        striped benchmark scene, whose extrapolated error was 1e-5) is left to the
-        extrapolation, whose error is far below the raw level's that the GCI measures.
-
-    Examples
-    --------
-    >>> raw = np.array([[1.0, 2.0], [1.0 + 4e-3, 2.0 + 4e-3], [1.0 + 5e-3, 2.0 + 8e-3]])
-    >>> e = observed_order_error(raw, np.zeros(2), ["height", "energy"])
-    >>> round(float(e[0] / 1e-3), 6), round(float(e[1] / 1e-3), 6)   # h^2: 1/3 d12; p = 0
-    (0.416667, 12.071068)
-    """
-    raw = np.asarray(raw, float)
-    out = np.array(err_vec, float, copy=True)
-    if raw.shape[0] < 3:
-        return out
-    d01, d12 = raw[1] - raw[0], raw[2] - raw[1]
-    scale = np.maximum(np.abs(raw).max(0), 1e-300)
-    for j, k in enumerate(keys):
-        if k.startswith("contact_angle") or k == "volume" or k in skip:
-            continue
-        a, b = d01[j], d12[j]
-        if max(abs(a), abs(b)) <= 1e-12 * scale[j]:
-            continue
-        if a * b < 0:
-            e = max(abs(a), abs(b))
-        else:
-            p = math.log2(abs(a) / abs(b)) if b != 0 else 2.0
-            if p >= below:
-                continue
-            p = min(max(p, 0.5), 2.0)
-            e = 1.25 * abs(b) / (2.0 ** p - 1.0)
-        out[j] = max(out[j], e)
-    return out
-
-
 # default flank width of rectangular grooves, a fraction of the narrower of ridge and gap
 # (see mesh.substrates.rectangular). Measured at theta_Y 60 deg, Bo 1, tol 1e-2, 4 to 8
 # grooves wide, depth/pitch 0.05 and 0.1: with 0.4 all six scenes converged (0.4 to 6 s);
@@ -218,22 +102,38 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
 _RECT_DELTA = 0.4
 
 
-def explicit_setup(scene, L, delta=None):
-    """The explicit groove model of a scene: ``(surface, (wall, start angle [deg], extra))``.
+def explicit_problem(scene, delta=None, *, line_factor: float = 1.0, gtol: float = 1e-10,
+                     maxiter: int = 60) -> MeshProblem:
+    """The explicit groove model of a scene as a mesh problem.
 
-    ``surface`` is the substrate z = f(y) the contact line lies on (None for the Cassie
-    state of rectangular grooves, whose footprint is flat and striped); ``wall`` the
-    footprint energy field; the start angle that of the averaged (Wenzel or Cassie) cap.
-    Lengths scaled by ``L`` [m]; ``delta`` [m] the corner smoothing of rectangular grooves
-    (default 0.2 min(ridge, gap)).
+    Sinusoids and the Wenzel state of rectangular ridges: the contact line rides on the
+    substrate z = f(y) (``surface``, a :class:`GrooveSurface` or
+    :class:`.rectangular.PiecewiseProfile`) and the wall is its wetted-area field
+    w_A = -cos(theta_Y) sqrt(1 + f'^2) [-]; the Cassie state of rectangular ridges: a flat
+    striped footprint (:func:`.rectangular.cassie_wall`), no surface. The start cap has the
+    averaged (Wenzel or Cassie) angle. ``delta`` [m] is the corner smoothing of rectangular
+    grooves (default 0.4 min(ridge, gap)); ``line_factor`` grades the mesh towards the line
+    (:func:`explicit_resolution`). ``record`` says which model and state.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> from mixwet.wetting.substrate import Grooved
+    >>> pb = explicit_problem(Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+    ...                             substrate=Grooved(pitch=0.2, depth=0.02)))
+    >>> pb.record["groove_state"], round(pb.surface.depth, 12), pb.order_check_below
+    ('wenzel', 0.02, inf)
     """
     from ...._validate import in_range
     from .rectangular import cassie_wall, flank_width, groove_state, rectangular_profile
 
     sub = scene.substrate
-    cy = math.cos(math.radians(float(scene.contact_angle)))
+    L = float(scene.volume) ** (1.0 / 3.0)
+    w0 = float(wall_tension(1.0, float(scene.contact_angle)))
+    cy = -w0
+    common = dict(gtol=gtol, maxiter=int(maxiter), line_factor=float(line_factor))
     if sub.profile == "sinusoidal":
-        g = GrooveSurface(sub.pitch / L, sub.depth / L, -cy)
+        g = GrooveSurface(sub.pitch / L, sub.depth / L, w0)
         c = sub.roughness * cy
         extra = {"grooves": "explicit", "groove_state": "wenzel"}
     else:
@@ -244,15 +144,39 @@ def explicit_setup(scene, L, delta=None):
         extra = {"grooves": "explicit", "groove_state": state, "corner_smoothing_m": d}
         if state == "cassie":
             wall = cassie_wall(sub.pitch / L, sub.ridge_width / L, cy, d / L)
-            return None, (wall, _angle(c), extra)
+            return MeshProblem(scene, wall, _angle(c), record=extra, **common)
         w = flank_width(sub.depth, d, sub.side_angle)
         if not w < narrow:
             raise InputError("substrate", sub, f"a ridge flank ({w:.3g} m wide at side angle "
                              f"{sub.side_angle} deg) narrower than ridge and gap ({narrow:.3g} m)")
-        g = rectangular_profile(sub.pitch / L, sub.depth / L, sub.ridge_width / L, -cy, w / L)
+        g = rectangular_profile(sub.pitch / L, sub.depth / L, sub.ridge_width / L, w0, w / L)
         c = g.roughness * cy
         extra["flank_width_m"] = w
-    return g, (g.area, _angle(c), extra)
+    return MeshProblem(scene, g.area, _angle(c), surface=g, order_check_below=math.inf,
+                       record=extra, **common)
+
+
+def solve_grooved_explicit(scene, tol: float, *, rings: int | None = None,
+                           extrapolate: bool = True, delta: float | None = None,
+                           gtol: float = 1e-10, maxiter: int = 60) -> DropResult:
+    """Drop on a grooved substrate with the grooves resolved (the driver of this model).
+
+    Builds :func:`explicit_problem` at the model's resolution floor (unless ``rings`` fixes
+    it: :func:`explicit_resolution`, ``extra["line_factor"]``) and solves it with the level
+    loop (:func:`..levels.solve_problem`). Options as :func:`..solver.solve_mesh`.
+
+    Raises
+    ------
+    ConvergenceError
+        A level did not converge or the estimate stays above ``tol``.
+    """
+    n1 = first_rings(tol, rings, extrapolate)
+    pb = explicit_problem(scene, delta, gtol=gtol, maxiter=maxiter)
+    if rings is None:
+        n1, line_factor = explicit_resolution(scene, n1, delta)
+        pb = dataclasses.replace(pb, line_factor=line_factor,
+                                 record=dict(pb.record, line_factor=line_factor))
+    return solve_problem(pb, tol, rings=rings, extrapolate=extrapolate, n1=n1)
 
 
 def _angle(c):
@@ -284,7 +208,7 @@ def effective_applies(scene) -> bool:
     from ..build import cap_radius
 
     sub = scene.substrate
-    c = sub.roughness * math.cos(math.radians(float(scene.contact_angle)))
+    c = sub.roughness * -float(wall_tension(1.0, float(scene.contact_angle)))
     if not -1.0 < c < 1.0:
         return False
     th_w = math.degrees(math.acos(c))
@@ -362,88 +286,3 @@ def explicit_resolution(scene, n1: int, delta=None) -> tuple[int, float]:
     return n1, need / n1
 
 
-def laid_on(mesh, groove):
-    """Start positions of a ring mesh built on the cap, laid onto the grooves smoothly: the
-    line on z = f(y), the lift f(y) u^2 fading to nothing at the apex (u the ring
-    fraction)."""
-    X = mesh.X.copy()
-    X[:, 2] += groove.f(mesh.X[:, 1]) * (mesh.uv ** 2).sum(1)
-    return X
-
-
-# depth continuation of the first level of wide drops. A step is accepted only if Newton
-# converges from the previous minimum within _STEP_BUDGET iterations: then the start lies in
-# the quadratic basin of the continued minimum and the line stays on one branch. A step that
-# needs more is retried at half the depth increment (from the same minimum), one that
-# converges within _EASY_STEP iterations doubles the next increment. Measured (200 grooves
-# wide, depth/pitch 0.05, 20 graded rings): the fixed steps 1/4, 1/2, 3/4, 1 stalled at 1/4
-# on an AMD EPYC (residual 6e-4 rising to 1.9e-3 after 60 iterations, the same commit
-# converged on an Intel Xeon: the outcome hung on round-off); steps 1/16, 1/8, 1/4, 1/2, 1
-# took 12, 7, 6, 8, 13 iterations.
-_FIRST_STEP = 1.0 / 16.0
-_MIN_STEP = 1.0 / 512.0
-_STEP_BUDGET = 20
-_EASY_STEP = 10
-
-
-def solve_by_depth_continuation(make_problem, groove, options):
-    """First (coarsest) level of a wide drop, by continuation in the groove depth.
-
-    Newton from the cap laid onto the full-depth grooves was measured to stall (100 and 200
-    grooves wide, depth/pitch 0.1: residual 1e-2 and 7e-2 after 60 iterations), the contact
-    line's hundreds of vertices each starting anywhere on a groove flank. The depth is
-    raised instead from the flat Wenzel cap (the minimum at depth -> 0) in steps from
-    _FIRST_STEP, each solve starting from the previous minimum; a step Newton does not
-    finish within _STEP_BUDGET iterations is halved (down to _MIN_STEP), one it finishes
-    within _EASY_STEP doubles the next. So the line follows one branch of minima, and
-    whether the level converges does not hang on a Newton solve at the edge of its
-    budget. Returns (problem, s, pressure, info) at the full depth; info counts the Newton
-    iterations of all steps and lists the steps as ``continuation`` [(depth fraction,
-    iterations)] and ``continuation_margin``, the fewest iterations any accepted step left
-    unused in its budget [-].
-
-    Raises
-    ------
-    ConvergenceError
-        When a step would fall below _MIN_STEP; its state says at which depth fraction.
-    """
-    from ....errors import ConvergenceError
-    from ..newton import minimise
-
-    s, t, dt, its, hist, steps, failed = None, 0.0, _FIRST_STEP, 0, [], [], 0
-    budget = min(_STEP_BUDGET, int(options["maxiter"]))
-    while t < 1.0:
-        t_try = min(1.0, t + dt)
-        g = groove if t_try == 1.0 else groove.scaled(t_try)
-        prob = make_problem(g)
-        st = dict(options.get("state") or {}, depth_fraction=t_try)
-        try:
-            s_new, p, info = minimise(prob, s, gtol=options["gtol"], maxiter=budget, state=st)
-        except ConvergenceError as e:
-            its += e.iterations
-            failed += 1
-            dt *= 0.5
-            if dt < _MIN_STEP:
-                raise ConvergenceError(
-                    f"explicit grooves: depth continuation stalled at depth fraction {t:.4g} "
-                    f"(no step >= {_MIN_STEP:g} converged within {budget} Newton iterations)",
-                    its, e.residual, dict(e.state, depth_fraction=t, continuation=steps)
-                ) from None
-            continue
-        s, t = s_new, t_try
-        its += info["iterations"]
-        hist += info["history"]
-        steps.append((t, info["iterations"]))
-        if info["iterations"] <= _EASY_STEP:
-            dt *= 2.0
-    margin = budget - max(k for _, k in steps)
-    return prob, s, p, dict(info, iterations=its, history=hist, continuation=steps,
-                            continuation_margin=margin, continuation_retries=failed)
-
-
-def no_maintenance(q):
-    """The solver's mesh-maintenance report for a groove level, which is not maintained
-    (its finer neighbour is rebuilt on it instead: :mod:`.remesh`); ``q`` its quality."""
-    return {"rebuilt": False, "rebuilds": 0, "failed_rebuilds": 0, "flips": 0,
-            "flip_rounds": 0, "newton_iterations": 0, "min_quality_before": q["min_quality"],
-            "min_quality_after": q["min_quality"], "skipped": "explicit grooves"}

@@ -53,6 +53,7 @@ import numpy as np
 from numpy.polynomial import Chebyshev
 
 from ....errors import InputError
+from ....physics import wall_tension
 from ..wall import WallField, striped_wall
 
 __all__ = ["PiecewiseProfile", "rectangular_profile", "cassie_wall", "groove_state",
@@ -228,7 +229,7 @@ def groove_state(sub, theta_y: float) -> tuple[str, float]:
     >>> groove_state(sub, 60.0)[0], groove_state(sub, 150.0)[0]
     ('wenzel', 'cassie')
     """
-    c = math.cos(math.radians(theta_y))
+    c = -float(wall_tension(1.0, theta_y))   # cos(theta_Y), Young
     phi = sub.ridge_width / sub.pitch
     cw, cc = sub.roughness * c, phi * (c + 1.0) - 1.0
     return ("wenzel", cw) if cw >= cc else ("cassie", cc)

@@ -1,7 +1,7 @@
 """Ring meshes graded towards the contact line (explicit grooves on wide drops).
 
 Why. A drop G grooves wide needs a contact line of ~8 G vertices on its coarsest level
-(two per groove crossing, :func:`.grooves.explicit_rings`); the uniform ring mesh ties
+(two per groove crossing, :func:`.substrates.grooves.explicit_rings`); the uniform ring mesh ties
 that count to the ring count (6 n line vertices, ~3 n^2 vertices in all), so 200 grooves
 would take 270 rings on the coarsest level and ~850000 vertices on the finest. The
 groove-scale wiggle of the line only disturbs the liquid-vapour surface within a few
@@ -10,7 +10,7 @@ drop.
 
 What. Rings k = 0..n sit at arc-length fractions sigma(k/n) of the profile, with spacing
 density sigma'(u) proportional to w(u) = 1 + (eps - 1) q((u - 1/2) / (1/2)) (q the C2
-smoothstep of :mod:`..wall`, 0 below u = 1/2): uniform over the inner half of the rings,
+smoothstep of :mod:`.wall`, 0 below u = 1/2): uniform over the inner half of the rings,
 falling smoothly to eps times the interior spacing at the line. Each ring carries
 max(6, round(2 pi r_k / ds_k)) vertices (6 k where the spacing is uniform), ds_k the local ring spacing, so the
 triangles stay near-equilateral from the coarse interior to the fine band. eps is chosen
@@ -18,7 +18,7 @@ triangles stay near-equilateral from the coarse interior to the fine band. eps i
 mesh. The family is self-similar in u under n -> 2n (the same sigma), which Richardson
 extrapolation needs; the vertex counts per ring roughly double with n.
 
-The uniform mesh (:func:`..build.build_from_profile`) is what every round flat-substrate
+The uniform mesh (:func:`.build.build_from_profile`) is what every round flat-substrate
 solve still uses; this builder is only called by the explicit groove model when the line
 resolution it needs exceeds the uniform mesh's.
 """
@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from ..build import RingMesh, stitch
+from .build import RingMesh, stitch
 
 __all__ = ["build_graded", "grading_eps"]
 
@@ -78,7 +78,7 @@ def build_graded(r: np.ndarray, z: np.ndarray, n: int, eps: float) -> RingMesh:
     """Ring mesh with ``n`` rings on the profile (r, z) (apex first), graded towards the
     contact line with spacing ratio ``eps`` (line / interior) [-].
 
-    Move directions as :func:`..build.build_from_profile`: the profile normal blended
+    Move directions as :func:`.build.build_from_profile`: the profile normal blended
     (weight (s/L)^2 in arc length) into the horizontal radial direction.
 
     Examples

@@ -1,0 +1,406 @@
+"""The level loop: one problem solved at two or three resolutions, then extrapolated.
+
+:func:`solve_level` is the one entry to the Newton-KKT minimiser (:mod:`.newton`): a
+:class:`.problem.MeshProblem` and a ring count in, a :class:`.problem.MeshLevel` out.
+:func:`solve_levels` solves the levels n/2, n, 2n (the coarser solutions seed the finer),
+keeps them one mesh family, and refines until the error estimate of :mod:`.richardson`
+meets the tolerance; :func:`solve_problem` adds the start-profile fallback and builds the
+:class:`~mixwet.wetting.result.DropResult`. Substrate models call :func:`solve_problem`
+(or the two below it); nothing here knows which substrate it solves.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import ConvergenceError
+from ..result import DropResult
+from .build import build_from_profile
+from .graded import build_graded, grading_eps
+from .maintenance import maintain_quality
+from .measure import footprint_and_angles, mesh_quality
+from .newton import DropProblem, minimise
+from .problem import MeshLevel, MeshProblem
+from .richardson import check_asymptotic, estimate, extrapolate_levels, next_rings, rings_for_tol
+from .topography import laid_on, newton_budget, no_maintenance, remeshed_start, solve_by_depth_continuation
+
+__all__ = ["solve_level", "solve_levels", "solve_problem", "first_rings", "Extrapolation",
+           "observed_order_error", "MAX_RINGS"]
+
+# finest middle level the loop refines to (its 2n level has 2 x this many rings)
+MAX_RINGS = 256
+
+
+def first_rings(tol: float, rings: int | None, extrapolate: bool) -> int:
+    """Middle ring count n1 of the first try [-]: ``rings`` if given, else the one
+    :func:`.richardson.rings_for_tol` picks for ``tol`` [-] (without extrapolation the
+    h^2 law alone, n1 ~ (0.25 / tol)^(1/2), even, >= 4).
+
+    Examples
+    --------
+    >>> first_rings(1e-4, None, True), first_rings(1e-4, 12, True), first_rings(1e-2, None, False)
+    (20, 12, 6)
+    """
+    if rings is not None:
+        return int(rings)
+    return rings_for_tol(tol) if extrapolate else max(4, 2 * math.ceil(math.sqrt(0.25 / tol) / 2))
+
+
+def _interp_rings(uv_c, s_c, uv_f):
+    """Interpolate move amplitudes from a coarse ring mesh to the parametric points uv_f:
+    periodic-linear in phi along each coarse ring, linear in the ring coordinate between."""
+    u_c = np.hypot(uv_c[:, 0], uv_c[:, 1])
+    ph_c = np.arctan2(uv_c[:, 1], uv_c[:, 0])
+    rings = np.unique(np.round(u_c, 12))
+    u_f = np.hypot(uv_f[:, 0], uv_f[:, 1])
+    ph_f = np.arctan2(uv_f[:, 1], uv_f[:, 0])
+    vals = np.empty((len(rings), len(uv_f)))
+    for i, u in enumerate(rings):  # one np.interp per coarse ring
+        sel = np.abs(u_c - u) < 1e-9
+        if sel.sum() == 1:
+            vals[i] = s_c[sel][0]
+        else:
+            o = np.argsort(ph_c[sel])
+            vals[i] = np.interp(ph_f, ph_c[sel][o], s_c[sel][o], period=2 * np.pi)
+    k = np.clip(np.searchsorted(rings, u_f) - 1, 0, len(rings) - 2)
+    t = (u_f - rings[k]) / (rings[k + 1] - rings[k])
+    idx = np.arange(len(uv_f))
+    return (1 - t) * vals[k, idx] + t * vals[k + 1, idx]
+
+
+def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | None = None,
+                force: bool = False) -> MeshLevel:
+    """Solve ``problem`` (started: :meth:`.problem.MeshProblem.started`) on ``n`` rings.
+
+    Newton on the KKT system of E at V = 1 (:func:`.newton.minimise`), then the quality
+    maintenance of a level the solution has deformed (:mod:`.maintenance`; ``force``
+    maintains it anyway, to keep one mesh family), then the measurements.
+
+    ``seeds`` are up to two coarser levels, coarsest first. One seed starts Newton from its
+    interpolant; two give the h^2-law prediction (5 s1 - s0) / 4 of the next level
+    (s = s_inf + C h^2 with h halving each level). On topography ``coarse`` (the next
+    coarser level) replaces them: the mesh is laid on its solved surface
+    (:func:`.topography.remesh_on`).
+
+    Raises
+    ------
+    ConvergenceError
+        Newton did not reach ``problem.gtol``, or the solution's mesh is invalid (inverted
+        or degenerate triangles); the error's state says which level.
+    """
+    r, z = problem.profile
+    if problem.line_factor > 1.0:   # explicit grooves on wide drops
+        m = build_graded(r, z, n, grading_eps(r, z, n, problem.line_factor))
+    else:
+        m = build_from_profile(r, z, n, table=problem.table, stretch=problem.stretch)
+    if problem.y0:   # centre the drop on a stripe: the symmetric position
+        m.X[:, 1] += problem.y0
+    surface, bond, wall = problem.surface, problem.bond, problem.wall
+    X0, D0 = m.X, m.D
+    if surface is not None and coarse is not None:
+        X0, D0 = remeshed_start(m, coarse, surface, dict(problem.state, rings=n))
+        seeds = ()
+    elif surface is not None:
+        X0 = laid_on(m, surface)
+    prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface)
+    s0 = None
+    ss = [_interp_rings(lv.uv, lv.s, m.uv) for lv in seeds]
+    if len(ss) == 1:
+        s0 = ss[0]
+    elif len(ss) >= 2:
+        s0 = (5 * ss[-1] - ss[-2]) / 4
+    state = {"rings": n, "vertices": len(m.X), **problem.state}
+    maxiter, gtol = problem.maxiter, problem.gtol
+    if surface is not None:
+        maxiter = newton_budget(maxiter, coarse is not None, len(X0))
+    if surface is not None and coarse is None and problem.line_factor > 1.0:
+        prob, s, p, info = solve_by_depth_continuation(
+            lambda g: DropProblem(laid_on(m, g), D0, m.T, m.line, bond, g.area, 1.0, groove=g),
+            surface, dict(gtol=gtol, maxiter=maxiter, state=state))
+    else:
+        s, p, info = minimise(prob, s0, gtol=gtol, maxiter=maxiter, state=state)
+    seed = s      # finer levels are seeded from the level as built (its uv, its s)
+    q = mesh_quality(prob.positions(s), m.T, prob.D)
+    if surface is None:
+        prob, m, s, p, info, maint = maintain_quality(
+            prob, m, s, p, info,
+            lambda X0, D, T: DropProblem(X0, D, T, m.line, bond, wall, 1.0),
+            lambda pr, s_: minimise(pr, s_, gtol=gtol, maxiter=maxiter, state=state),
+            force=force, before=q)
+    else:
+        # levels on topography rebuild every finer level on the coarser solution instead
+        # (topography.remesh_on); their family is not the ring family, so nothing to keep
+        maint = no_maintenance(q)
+    X = prob.positions(s)
+    if maint["rebuilt"]:
+        q = mesh_quality(X, m.T, prob.D)
+    if q["inverted"] or q["min_quality"] < 1e-3:
+        raise ConvergenceError("mesh minimiser produced an invalid mesh", info["iterations"],
+                               info["residual"], dict(state, quality=q, s=s))
+    parts = prob.parts(s)
+    ring = np.repeat(np.arange(n + 1), np.diff(m.ring_start))
+    dpar, dper, apar, aper, _ = footprint_and_angles(X, m.T, m.line, ring, n,
+                                                     local=not problem.isotropic)
+    vals = {"base_diameter_parallel": dpar, "base_diameter_perpendicular": dper,
+            "contact_angle_parallel": apar, "contact_angle_perpendicular": aper,
+            "height": float(X[:, 2].max()), "lv_area": parts["A"], "contact_area": parts["Asl"],
+            "energy": parts["E"], "pressure": p, "volume": parts["V"]}
+    # remeshed groove levels are not a self-similar family: h^2 error estimate
+    self_similar = bool(np.all(np.diff(m.ring_start)[1:] == 6 * np.arange(1, n + 1))) \
+        and not maint["rebuilt"] and surface is None
+    return MeshLevel(rings=n, mesh=m, X=X, s=seed, ring=ring, values=vals, newton=info,
+                     quality=q, maintenance=maint, self_similar=self_similar)
+
+
+def _one_family(sols, ns, problem):
+    """If the quality maintenance rebuilt one level's mesh, rebuild the others' as well:
+    Richardson extrapolation needs one mesh family (the h^2 coefficient of a rebuilt mesh
+    is not that of the ring mesh it came from)."""
+    if not any(sols[n].maintenance["rebuilt"] for n in ns):
+        return
+    for i, n in enumerate(ns):
+        if not sols[n].maintenance["rebuilt"]:
+            prev = [sols[k] for k in ns[max(0, i - 2):i] if k >= 6]
+            sols[n] = solve_level(problem, n, prev, force=True)
+
+
+def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
+    """Raise the error estimate where the levels do not converge like h^2 (explicit grooves
+    and chemical stripes).
+
+    The solver's estimate assumes the h^2 law of linear elements. On grooves the contact
+    line follows terraces and steps whose positions can shift between levels, and the raw
+    values were measured to change by the same amount at every doubling (depth/pitch 0.2,
+    20 grooves wide: the base diameter along the grooves by 1.5e-3 per doubling from 56 to
+    224 rings), where an h^2 extrapolation means nothing. On stripes the line pins at the
+    smoothed stripe edges alike: the stability grid's striped case (stripes at 120 deg,
+    width/period 0.3, tol 1e-2) had an h^2 estimate of 9.7e-4 while the solve with twice
+    the rings differed by 1.7e-3 (contact area; this estimate: 4.5e-3). From the three levels
+    n/2, n, 2n with differences d01 = r_n - r_n/2 and d12 = r_2n - r_n the observed order
+    is p = log2(d01 / d12); where it falls below 2 the estimate becomes Roache's
+    three-grid GCI with that order, 1.25 |d12| / (2^p - 1) (p floored at 0.5), and for an
+    oscillating sequence (d01 d12 < 0) the larger difference. The estimate is only ever
+    raised, never lowered.
+
+    Parameters
+    ----------
+    raw : ndarray (3, K)
+        Raw values of the K outputs on the levels n/2, n, 2n.
+    err_vec : ndarray (K,)
+        The solver's estimate (absolute, same units as raw).
+    keys : list of str
+        Output names; the contact angles (O(h) by design) and the volume (exact) are left
+        alone.
+    skip : tuple of str
+        Further outputs left alone: those the solver already fits with their own law (the
+        spoke diameter, (1, h^2, h^2 ln h), whose estimate was measured 10-37x the true
+        error on the striped benchmark scene).
+    below : float
+        Raise only outputs whose observed order is below this (default: all). For stripes
+        1.5: a sequence near the h^2 law (measured p = 1.9 for the apex height of the
+        striped benchmark scene, whose extrapolated error was 1e-5) is left to the
+        extrapolation, whose error is far below the raw level's that the GCI measures.
+
+    References
+    ----------
+    P. J. Roache, Annu. Rev. Fluid Mech. 29 (1997) 123-160,
+    doi:10.1146/annurev.fluid.29.1.123 (grid convergence index).
+
+    Examples
+    --------
+    >>> raw = np.array([[1.0, 2.0], [1.0 + 4e-3, 2.0 + 4e-3], [1.0 + 5e-3, 2.0 + 8e-3]])
+    >>> e = observed_order_error(raw, np.zeros(2), ["height", "energy"])
+    >>> round(float(e[0] / 1e-3), 6), round(float(e[1] / 1e-3), 6)   # h^2: 1/3 d12; p = 0
+    (0.416667, 12.071068)
+    """
+    raw = np.asarray(raw, float)
+    out = np.array(err_vec, float, copy=True)
+    if raw.shape[0] < 3:
+        return out
+    d01, d12 = raw[1] - raw[0], raw[2] - raw[1]
+    scale = np.maximum(np.abs(raw).max(0), 1e-300)
+    for j, k in enumerate(keys):
+        if k.startswith("contact_angle") or k == "volume" or k in skip:
+            continue
+        a, b = d01[j], d12[j]
+        if max(abs(a), abs(b)) <= 1e-12 * scale[j]:
+            continue
+        if a * b < 0:
+            e = max(abs(a), abs(b))
+        else:
+            p = math.log2(abs(a) / abs(b)) if b != 0 else 2.0
+            if p >= below:
+                continue
+            p = min(max(p, 0.5), 2.0)
+            e = 1.25 * abs(b) / (2.0 ** p - 1.0)
+        out[j] = max(out[j], e)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class Extrapolation:
+    """Richardson extrapolation of the levels (:func:`.richardson.extrapolate_levels`).
+
+    ``keys`` the output names, ``best`` their extrapolated values, ``raw`` (levels, keys)
+    the per-level values, ``error`` the relative error estimate [-]
+    (:func:`.richardson.estimate`), ``rings`` the levels' ring counts.
+    """
+
+    keys: list
+    best: np.ndarray
+    raw: np.ndarray
+    error: float
+    rings: list
+
+
+def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = False,
+                 extrapolate: bool = True) -> tuple[list[MeshLevel], Extrapolation]:
+    """Levels n1/2, n1, 2 n1 of a started ``problem`` (n1/2, n1 without extrapolation),
+    refined (:func:`.richardson.next_rings`) until the error estimate meets ``tol`` [-]
+    unless ``fixed`` (the caller chose the rings).
+
+    Returns the levels, coarsest first, and their extrapolation.
+
+    Raises
+    ------
+    ConvergenceError
+        A level did not converge, the estimate stays above ``tol`` up to MAX_RINGS, or the
+        levels are outside the asymptotic range (:func:`.richardson.check_asymptotic`).
+    """
+    scene = problem.scene
+    sols = {}
+    on_surface = problem.surface is not None
+    while True:
+        ns = [max(2, n1 // 2), n1, 2 * n1] if extrapolate else [max(2, n1 // 2), n1]
+        for i, n in enumerate(ns):
+            if n not in sols:
+                # seeds from levels of >= 6 rings only: coarser interpolants are rougher
+                # than the cap itself (measured: Newton needs more steps from them)
+                prev = [sols[k] for k in ns[max(0, i - 2):i] if k >= 6]
+                coarse = None
+                if on_surface:   # the next coarser solved level
+                    coarse = max((sols[k] for k in sols if k < n), key=lambda lv: lv.rings,
+                                 default=None)
+                sols[n] = solve_level(problem, n, prev, coarse=coarse)
+        if not on_surface:
+            _one_family(sols, ns, problem)
+        lv = [sols[n] for n in ns]
+        spoke = () if problem.isotropic or not all(s.self_similar for s in lv) else (
+            "base_diameter_parallel",)
+        keys, best, err_vec, raw = extrapolate_levels([s.richardson_row() for s in lv], ns,
+                                                      extrapolate, spoke)
+        if problem.order_check_below is not None:
+            # lines pinned at groove or stripe edges: levels need not converge like h^2
+            err_vec = observed_order_error(raw, err_vec, keys, skip=spoke,
+                                           below=problem.order_check_below)
+        err = estimate(keys, best, err_vec)
+        if err <= tol or fixed:
+            break
+        n_new = next_rings(n1, err, tol)
+        if 2 * n_new > MAX_RINGS:
+            raise ConvergenceError(f"mesh error estimate {err:.2g} above tol = {tol:g} at the "
+                                   f"finest allowed resolution ({MAX_RINGS} rings)", len(ns),
+                                   err, {"scene": scene, "levels": ns})
+        n1 = n_new
+    check_asymptotic(keys, best, raw, err, ns, scene)
+    return [sols[n] for n in ns], Extrapolation(keys, best, raw, err, ns)
+
+
+def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation,
+                extrapolate: bool, t0: float) -> DropResult:
+    """The DropResult (tier "mesh", SI units) of the extrapolated levels.
+
+    Lengths scale by L = V^(1/3) [m], areas by L^2, the energy by gamma_lv L^2 [J], the
+    pressure by gamma_lv / L [Pa]; angles stay in degrees. ``extra`` holds the per-level
+    values and diagnostics and the substrate model's ``record``.
+    """
+    keys, best, raw = ex.keys, ex.best, ex.raw
+    L = problem.length_scale
+    gamma = float(problem.scene.surface_tension)
+    out = {k: float(v) for k, v in zip(keys, best, strict=True)}
+    out["volume"] = float(raw[-1][keys.index("volume")])     # exact to round-off on every mesh
+    dmean = 0.5 * (out["base_diameter_parallel"] + out["base_diameter_perpendicular"])
+    fin = levels[-1]
+    Lg = gamma * L * L
+    extra = {
+        "levels": ex.rings,
+        "vertices": [len(s.X) for s in levels],
+        "raw": {k: [float(v) for v in raw[:, i]] for i, k in enumerate(keys)},
+        "residuals": [s.newton["residual"] for s in levels],
+        "newton_iterations": [s.newton["iterations"] for s in levels],
+        "fallback_steps": sum(s.newton["fallbacks"] for s in levels),
+        "factorisations": [s.newton.get("factorisations", 0) for s in levels],
+        "residual_history": [s.newton["history"] for s in levels],
+        "quality": fin.quality,
+        "mesh_maintenance": [s.maintenance for s in levels],
+        "contact_line": fin.X[fin.line] * L,
+        "volume_error": float(abs(raw[-1][keys.index("volume")] - 1.0)),
+        "extrapolated": bool(extrapolate),
+        **problem.record,
+    }
+    if "continuation" in levels[0].newton:
+        # depth continuation of the first groove level: the steps and the fewest Newton
+        # iterations any step left unused (the margin by which the level converged)
+        extra["continuation"] = levels[0].newton["continuation"]
+        extra["continuation_margin"] = levels[0].newton["continuation_margin"]
+    apar, aper = out["contact_angle_parallel"], out["contact_angle_perpendicular"]
+    profile = None
+    if problem.isotropic:
+        # ring-averaged (r, z) of the finest mesh, contact line to apex, as the other tiers
+        X, ring = fin.X, fin.ring
+        cnt = np.bincount(ring)
+        rr = np.bincount(ring, weights=np.hypot(X[:, 0], X[:, 1])) / cnt
+        zz = np.bincount(ring, weights=X[:, 2]) / cnt
+        profile = np.stack([rr[::-1], zz[::-1]], 1) * L
+    return DropResult(
+        base_radius=0.5 * dmean * L, base_diameter=dmean * L,
+        contact_area=out["contact_area"] * L * L, height=out["height"] * L,
+        lv_area=out["lv_area"] * L * L, volume=out["volume"] * L ** 3,
+        contact_angle=0.5 * (apar + aper), energy=out["energy"] * Lg,
+        pressure=out["pressure"] * gamma / L, tier="mesh", reason="requested",
+        converged=True, iterations=int(sum(extra["newton_iterations"])), error_estimate=ex.error,
+        wall_time=time.perf_counter() - t0, profile=profile, mesh=(fin.X * L, fin.T.copy()),
+        base_diameter_parallel=out["base_diameter_parallel"] * L,
+        base_diameter_perpendicular=out["base_diameter_perpendicular"] * L,
+        contact_angle_parallel=apar, contact_angle_perpendicular=aper,
+        aspect_ratio=out["base_diameter_parallel"] / out["base_diameter_perpendicular"],
+        extra=extra)
+
+
+def solve_problem(problem: MeshProblem, tol: float, *, rings: int | None = None,
+                  extrapolate: bool = True, n1: int | None = None) -> DropResult:
+    """Solve a substrate model's problem to ``tol`` [-] and return its DropResult.
+
+    The levels start from the preferred profile (:meth:`.problem.MeshProblem.start_kinds`)
+    and, if Newton fails from it, from the other one. ``rings`` fixes the middle ring
+    count (no refinement); ``n1`` overrides the first try's middle ring count (a model's
+    own resolution floor) while still refining to ``tol``.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> from mixwet.wetting.mesh.wall import uniform_wall
+    >>> pb = MeshProblem(Scene(volume=1.0, surface_tension=1.0, contact_angle=90.0),
+    ...                  uniform_wall(0.0), 90.0, isotropic=True)
+    >>> r = solve_problem(pb, 1e-3)
+    >>> abs(r.base_radius / (3 / (2 * math.pi)) ** (1 / 3) - 1) < 1e-3   # hemisphere
+    True
+    """
+    t0 = time.perf_counter()
+    n1 = first_rings(tol, rings, extrapolate) if n1 is None else int(n1)
+    kinds = problem.start_kinds()
+    for i, k in enumerate(kinds):
+        # the preferred start, then the other one if Newton fails from it
+        started = problem.started(k)
+        try:
+            levels, ex = solve_levels(started, tol, n1, fixed=rings is not None,
+                                      extrapolate=extrapolate)
+        except ConvergenceError:
+            if i == len(kinds) - 1:
+                raise
+            continue
+        return mesh_result(started, levels, ex, extrapolate, t0)

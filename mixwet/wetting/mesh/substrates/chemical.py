@@ -1,0 +1,85 @@
+"""Flat and chemically striped substrates: the wall is an energy per projected wetted area.
+
+On a flat substrate of Young angle theta_Y the footprint costs gamma_sl - gamma_sv =
+-gamma_lv cos(theta_Y) per unit area (:func:`mixwet.physics.wall_tension`), the same
+everywhere. Stripes of angle theta_S (width ``width``, period ``period``, along x) on a
+base of angle theta_Y make it a function of y only, smoothed over a width delta at the
+stripe edges (:func:`..wall.striped_wall`). Both are contact-line integrals on the flat
+footprint (Green's theorem, :mod:`..wall`); no substrate surface to ride on.
+
+The start mesh is the cap at the Young angle (flat), or at the Cassie average cos(theta) =
+f cos(theta_S) + (1 - f) cos(theta_Y), f the stripe fraction, centred on a stripe (the
+symmetric position: a start elsewhere can reach another metastable state).
+
+Reference: A. B. D. Cassie, Discuss. Faraday Soc. 3 (1948) 11-16, doi:10.1039/DF9480300011.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ...._validate import in_range
+from ....errors import InputError
+from ....physics import wall_tension
+from ...substrate import Flat, Grooved, Striped
+from ..problem import MeshProblem
+from ..wall import striped_wall, uniform_wall
+
+__all__ = ["chemical_problem"]
+
+
+def chemical_problem(scene, delta: float | None = None, *, gtol: float = 1e-10,
+                     maxiter: int = 60) -> MeshProblem:
+    """The mesh problem of a drop on a flat or chemically striped substrate.
+
+    Parameters
+    ----------
+    scene : Scene
+        A scalar scene on a Flat, Striped, or depth-0 Grooved substrate.
+    delta : float, optional
+        Smoothing width of the stripe edges [m]; default a tenth of the narrower of stripe
+        and gap.
+    gtol, maxiter : float, int
+        Newton settings of the levels (:class:`..problem.MeshProblem`).
+
+    Returns
+    -------
+    MeshProblem
+        Wall w(y) = -cos(theta(y)) [-]; on stripes ``record`` holds the smoothing
+        ``stripe_smoothing_m`` [m] and the start offset ``y0`` [scaled length].
+
+    Raises
+    ------
+    InputError
+        Another substrate (grooved ones have their own models), or a bad ``delta``.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> pb = chemical_problem(Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+    ...                             substrate=Striped(period=2.0, width=1.0, contact_angle=30.0)))
+    >>> round(pb.start_angle, 6), pb.record["stripe_smoothing_m"], pb.order_check_below  # acos((cos 30 + cos 60) / 2)
+    (46.920483, 0.1, 1.5)
+    """
+    sub = scene.substrate
+    theta = float(scene.contact_angle)
+    w_base = float(wall_tension(1.0, theta))
+    common = dict(gtol=gtol, maxiter=int(maxiter))
+    if isinstance(sub, Flat) or (isinstance(sub, Grooved) and sub.depth == 0.0):
+        return MeshProblem(scene, uniform_wall(w_base), theta, isotropic=True, **common)
+    if isinstance(sub, Striped):
+        L = float(scene.volume) ** (1.0 / 3.0)
+        w_stripe = float(wall_tension(1.0, sub.contact_angle))
+        narrow = min(sub.width, sub.period - sub.width)
+        d = 0.1 * narrow if delta is None else float(in_range("delta", delta, 0, None,
+                                                                lo_open=True, unit="m"))
+        f = sub.stripe_fraction
+        c_eff = -(f * w_stripe + (1 - f) * w_base)   # Cassie average: a start near the answer
+        wall = striped_wall(w_base, w_stripe, sub.period / L, sub.width / L, sub.offset / L,
+                            d / L)
+        y0 = sub.offset / L
+        return MeshProblem(scene, wall, math.degrees(math.acos(c_eff)), y0=y0,
+                           order_check_below=1.5,
+                           record={"stripe_smoothing_m": d, "y0": y0}, **common)
+    raise InputError("substrate", sub, "Flat or Striped here (grooved substrates go through "
+                     "solve_mesh and the groove models; Evolver export takes Flat or Striped)")
