@@ -32,8 +32,8 @@ HEAVY = _unit(60.0, Striped(period=2.0, width=1.0, contact_angle=30.0), bo=5.0)
 
 def _without_maintenance(monkeypatch):
     """The solver as before maintenance existed: every level returned as converged."""
-    def identity(prob, mesh, s, p, info, *a, **k):
-        return prob, mesh, s, p, info, {"rebuilt": False}
+    def identity(prob, mesh, s, p, info, **k):
+        return maintenance.Maintained(prob, mesh, s, p, info, {"rebuilt": False})
     monkeypatch.setattr(levels, "maintain_quality", identity)
 
 

@@ -126,11 +126,10 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
     seed = s      # finer levels are seeded from the level as built (its uv, its s)
     q = mesh_quality(prob.positions(s), m.T, prob.D)
     if surface is None:
-        prob, m, s, p, info, maint = maintain_quality(
-            prob, m, s, p, info,
-            lambda X0, D, T: DropProblem(X0, D, T, m.line, bond, wall, 1.0),
-            lambda pr, s_: minimise(pr, s_, gtol=gtol, maxiter=maxiter, state=state),
-            force=force, before=q)
+        kept = maintain_quality(prob, m, s, p, info, gtol=gtol, maxiter=maxiter, state=state,
+                                force=force, before=q)
+        prob, m, s, p, info, maint = (kept.problem, kept.mesh, kept.s, kept.pressure,
+                                      kept.newton, kept.report)
     else:
         # levels on topography rebuild every finer level on the coarser solution instead
         # (topography.remesh_on); their family is not the ring family, so nothing to keep

@@ -35,9 +35,10 @@ import dataclasses
 import numpy as np
 
 from ...errors import ConvergenceError
+from .newton import DropProblem, minimise
 from .quality import equiangulate, mesh_quality
 
-__all__ = ["Q_MIN", "maintain_quality", "redistribute"]
+__all__ = ["Q_MIN", "Maintained", "maintain_quality", "redistribute"]
 
 # Trigger of the maintenance [-] (quality 2 r_in / r_circ). The ring meshes of every round
 # drop have 0.46 (min angle 30 deg, the zipper's triangles); a level below 0.25 (min angle
@@ -213,24 +214,37 @@ def _eval_at(table, F, F0, rings, ang):
     return out
 
 
-def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q_min=Q_MIN,
-                     before=None):
+@dataclasses.dataclass(frozen=True, eq=False)
+class Maintained:
+    """A level after :func:`maintain_quality`: its problem, mesh, move amplitudes ``s``,
+    ``pressure`` [-], Newton report ``newton`` (iterations of the re-solves added) and the
+    maintenance ``report``."""
+
+    problem: DropProblem
+    mesh: object
+    s: np.ndarray
+    pressure: float
+    newton: dict
+    report: dict
+
+
+def maintain_quality(prob, mesh, s, p, info, *, gtol=1e-10, maxiter=60, state=None,
+                     force=False, q_min=Q_MIN, before=None) -> Maintained:
     """Keep a converged level's mesh well shaped (see the module text).
 
     Parameters
     ----------
     prob : DropProblem
-        The level's problem, converged at ``s``.
+        The level's problem, converged at ``s``; a rebuilt mesh gets the same energy and
+        constraint (its bond, wall and volume).
     mesh : RingMesh
         Its ring mesh (X0, D, T, ring_start, uv as built).
     s, p : ndarray, float
         Converged move amplitudes and pressure.
     info : dict
         The minimiser's report for ``s``.
-    make_problem : callable
-        ``make_problem(X0, D, T)`` -> DropProblem with the level's energy and constraint.
-    solve : callable
-        ``solve(prob, s0)`` -> (s, p, info), the level's minimiser (raises ConvergenceError).
+    gtol, maxiter, state
+        The level's Newton settings and error state (:func:`.newton.minimise`).
     force : bool
         Maintain even above ``q_min`` (a level rebuilt for consistency with its neighbours).
     q_min : float
@@ -240,12 +254,20 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
 
     Returns
     -------
-    (prob, mesh, s, p, info, report)
-        Unchanged objects if no maintenance was needed (``report["rebuilt"]`` False);
-        otherwise the maintained problem, mesh and solution, ``info`` with the added Newton
-        iterations, and ``report`` with the flips, the rounds and the min quality and angle
-        before and after.
+    Maintained
+        The unchanged objects if no maintenance was needed (``report["rebuilt"]`` False);
+        otherwise the maintained problem, mesh and solution, the Newton report with the
+        added iterations, and a ``report`` with the flips, the rounds and the min quality
+        and angle before and after.
     """
+
+    def make_problem(X0, D, T):
+        return DropProblem(X0, D, T, mesh.line, prob.bond, prob.wall, prob.V0,
+                           groove=prob.groove)
+
+    def solve(pr, s0):
+        return minimise(pr, s0, gtol=gtol, maxiter=maxiter, state=state)
+
     X = prob.positions(s)
     if before is None:
         before = mesh_quality(X, mesh.T, mesh.D)
@@ -253,8 +275,9 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
            "min_quality_before": before["min_quality"],
            "min_angle_before_deg": before["min_angle_deg"]}
     if not force and before["inverted"] == 0 and before["min_quality"] >= q_min:
-        return prob, mesh, s, p, info, dict(rep, min_quality_after=before["min_quality"],
-                                           min_angle_after_deg=before["min_angle_deg"])
+        return Maintained(prob, mesh, s, p, info,
+                          dict(rep, min_quality_after=before["min_quality"],
+                               min_angle_after_deg=before["min_angle_deg"]))
     phi = np.arctan2(mesh.uv[:, 1], mesh.uv[:, 0]) % _TWO_PI
     rs = mesh.ring_start
     D = mesh.D
@@ -306,11 +329,12 @@ def maintain_quality(prob, mesh, s, p, info, make_problem, solve, force=False, q
             break
         D = Dn
     if best is None:     # no rebuild converged: the level stays as it was
-        return prob, mesh, s, p, info, dict(rep, min_quality_after=before["min_quality"],
-                                           min_angle_after_deg=before["min_angle_deg"])
+        return Maintained(prob, mesh, s, p, info,
+                          dict(rep, min_quality_after=before["min_quality"],
+                               min_angle_after_deg=before["min_angle_deg"]))
     q, pr, mesh, s1, p1, inf1, settled = best
     rep.update(rebuilt=True, flips_settled=settled, newton_iterations=its,
                min_quality_after=q["min_quality"], min_angle_after_deg=q["min_angle_deg"])
     info = dict(inf1, iterations=info["iterations"] + its, fallbacks=info["fallbacks"] + fb,
                 factorisations=info.get("factorisations", 0) + nf, history=hist)
-    return pr, mesh, s1, p1, info, rep
+    return Maintained(pr, mesh, s1, p1, info, rep)
