@@ -95,14 +95,14 @@ def edge_positions(sub, b: float) -> float:
     return j * p + off
 
 
-def _young_cos(scene) -> float:
+def _cos_theta_y(scene) -> float:
     """cos(theta_Y) [-] of the scene (Young: :func:`mixwet.physics.wall_tension`)."""
     return -float(wall_tension(1.0, float(scene.contact_angle)))
 
 
 def _wenzel_cos(scene):
     sub = scene.substrate
-    c = sub.roughness * _young_cos(scene)
+    c = sub.roughness * _cos_theta_y(scene)
     if c <= -1.0:
         # no Wenzel angle: the liquid would leave the grooves (a Cassie state, not modelled)
         raise InputError("substrate", sub, "r cos theta_Y > -1 for the Wenzel model "
@@ -130,7 +130,7 @@ def wicks(scene) -> bool:
     >>> wicks(Scene(1e-9, 0.05, 30.0, substrate=sub)), wicks(Scene(1e-9, 0.05, 60.0, substrate=sub))
     (True, False)
     """
-    c = scene.substrate.roughness * _young_cos(scene)
+    c = scene.substrate.roughness * _cos_theta_y(scene)
     return c >= 1.0
 
 
