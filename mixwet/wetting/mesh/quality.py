@@ -113,6 +113,14 @@ def _normals(X, T):
     return np.cross(b - a, c - a)
 
 
+def _has_key(skey, x):
+    """Which of ``x`` occur in the sorted array ``skey``."""
+    if len(x) == 0:
+        return np.zeros(0, bool)
+    p = np.minimum(np.searchsorted(skey, x), len(skey) - 1)
+    return skey[p] == x
+
+
 def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
                  gain_deg: float = 1e-6) -> tuple[np.ndarray, int]:
     """Lawson edge flips on a triangulated surface (max-min angle rule).
@@ -156,7 +164,8 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         key = i * N + j
         rkey = j * N + i
         order = np.argsort(key)
-        pos = np.searchsorted(key[order], rkey)
+        skey = key[order]
+        pos = np.searchsorted(skey, rkey)
         pos = np.minimum(pos, len(key) - 1)
         twin = order[pos]
         has = key[twin] == rkey
@@ -166,8 +175,10 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         f = twin[e]
         a, b, c, d = i[e], j[e], o[e], o[f]
         t1, t2 = t[e], t[f]
-        old = np.minimum(_angles(X, np.stack([a, b, c], 1)).min(1),
-                         _angles(X, np.stack([b, a, d], 1)).min(1))
+        # the pair's triangles are rows of T up to rotation, and an angle does not depend on
+        # where the corner list starts: each triangle's min angle once, not once per edge
+        amin = _angles(X, T).min(1)
+        old = np.minimum(amin[t1], amin[t2])
         n1 = np.stack([a, d, c], 1)
         n2 = np.stack([d, b, c], 1)
         new = np.minimum(_angles(X, n1).min(1), _angles(X, n2).min(1))
@@ -176,10 +187,11 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         ok = ((np.einsum("mk,mk->m", _normals(X, n1), ref) > 0)
               & (np.einsum("mk,mk->m", _normals(X, n2), ref) > 0)
               & (new > old + gain) & (c != d))
-        # the edge c-d must not exist already (a flip would duplicate it)
-        cd = np.isin(c * N + d, key) | np.isin(d * N + c, key)
-        ok &= ~cd
+        # the edge c-d must not exist already (a flip would duplicate it): looked up in the
+        # sorted half-edge keys, for the candidates only
         cand = np.nonzero(ok)[0]
+        cd = _has_key(skey, c[cand] * N + d[cand]) | _has_key(skey, d[cand] * N + c[cand])
+        cand = cand[~cd]
         if len(cand) == 0:
             break
         # disjoint triangle sets, greediest gain first
