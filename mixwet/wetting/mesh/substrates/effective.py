@@ -238,6 +238,24 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
                 raise
 
 
+# The coarse root only starts the edge search (which needs no accurate start): the coarse
+# and the requested-resolution angles differ by about an edge (measured on the 9 uL seed
+# drop on grooved-polycarbonate, theta_Y 60 deg: roots 1.3 edges apart, 0.2 deg), so the
+# coarse probes stop once the secant of the last two puts the root within this many edges
+_COARSE_EDGES = 2.0
+
+
+def _coarse_close(coarse, pitch) -> bool:
+    """True when the last coarse probe (b [m], f [deg]) lies within _COARSE_EDGES pitches of
+    the coarse root, by the secant through the last two probes."""
+    if len(coarse) < 2:
+        return False
+    (b1, f1), (b2, f2) = coarse[-2], coarse[-1]
+    if b1 == b2 or f1 == f2:
+        return False
+    return abs(f2 * (b2 - b1) / (f2 - f1)) < _COARSE_EDGES * pitch
+
+
 def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e-10,
                             maxiter=60):
     """Drop on a grooved substrate through the effective model (see the module text).
@@ -348,7 +366,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
                 except ConvergenceError:
                     b_star = b_new
                     break
-            if abs(f_new) < 0.05 or abs(hi - lo) < 1e-6 * hi:
+            if abs(f_new) < 0.05 or abs(hi - lo) < 1e-6 * hi or _coarse_close(coarse, sub.pitch):
                 b_star = b_new
                 break
             if f_new > 0:
