@@ -119,8 +119,7 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         maxiter = newton_budget(maxiter, coarse is not None, len(X0))
     if surface is not None and coarse is None and problem.line_factor > 1.0:
         prob, s, p, info = solve_by_depth_continuation(
-            lambda g: DropProblem(laid_on(m, g), D0, m.T, m.line, bond, g.area, 1.0, groove=g),
-            surface, dict(gtol=gtol, maxiter=maxiter, state=state))
+            m, D0, bond, surface, dict(gtol=gtol, maxiter=maxiter, state=state))
     else:
         s, p, info = minimise(prob, s0, gtol=gtol, maxiter=maxiter, state=state)
     seed = s      # finer levels are seeded from the level as built (its uv, its s)

@@ -37,7 +37,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 from .measure import mesh_quality
-from .newton import minimise
+from .newton import DropProblem, minimise
 
 __all__ = ["remesh_on", "laid_on", "remeshed_start", "check_start", "newton_budget",
            "solve_by_depth_continuation", "no_maintenance"]
@@ -207,7 +207,7 @@ _STEP_BUDGET = 20
 _EASY_STEP = 10
 
 
-def solve_by_depth_continuation(make_problem, groove, options):
+def solve_by_depth_continuation(mesh, D, bond, groove, options):
     """First (coarsest) level of a wide drop, by continuation in the groove depth.
 
     Newton from the cap laid onto the full-depth grooves was measured to stall (100 and 200
@@ -218,7 +218,10 @@ def solve_by_depth_continuation(make_problem, groove, options):
     finish within _STEP_BUDGET iterations is halved (down to _MIN_STEP), one it finishes
     within _EASY_STEP doubles the next. So the line follows one branch of minima, and
     whether the level converges does not hang on a Newton solve at the edge of its
-    budget. Returns (problem, s, pressure, info) at the full depth; info counts the Newton
+    budget. ``mesh`` is the level's ring mesh, ``D`` its move directions, ``bond`` the Bond
+    number [-]; each step's problem is the mesh laid on the scaled grooves
+    (:func:`laid_on`) with their wetted-area wall. Returns (problem, s, pressure, info) at the
+    full depth; info counts the Newton
     iterations of all steps and lists the steps as ``continuation`` [(depth fraction,
     iterations)] and ``continuation_margin``, the fewest iterations any accepted step left
     unused in its budget [-].
@@ -233,7 +236,7 @@ def solve_by_depth_continuation(make_problem, groove, options):
     while t < 1.0:
         t_try = min(1.0, t + dt)
         g = groove if t_try == 1.0 else groove.scaled(t_try)
-        prob = make_problem(g)
+        prob = DropProblem(laid_on(mesh, g), D, mesh.T, mesh.line, bond, g.area, 1.0, groove=g)
         st = dict(options.get("state") or {}, depth_fraction=t_try)
         try:
             s_new, p, info = minimise(prob, s, gtol=options["gtol"], maxiter=budget, state=st)

@@ -1,0 +1,81 @@
+"""The mesh tier's named objects: MeshProblem (built by a substrate model), MeshLevel (one
+resolution solved), the level loop, and auto's fallback as a decision of the groove
+dispatcher (docs/architecture.md)."""
+
+import numpy as np
+import pytest
+
+from mixwet.errors import ConvergenceError
+from mixwet.wetting.mesh import MeshLevel, MeshProblem, solver
+from mixwet.wetting.mesh.levels import solve_level, solve_problem
+from mixwet.wetting.mesh.substrates.chemical import chemical_problem
+from mixwet.wetting.scene import Scene
+from mixwet.wetting.substrate import Grooved, Striped
+
+
+def _unit(theta, sub=None, bond=0.0):
+    kw = {} if sub is None else {"substrate": sub}
+    return Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=bond,
+                 gravity=1.0, **kw)
+
+
+@pytest.mark.parametrize("sc", [_unit(60.0, bond=1.0),
+                                _unit(60.0, Striped(period=2.0, width=1.0, contact_angle=30.0))])
+def test_solve_mesh_is_its_substrate_problem_solved(sc):
+    # solve_mesh only validates and dispatches: the same problem through the level loop gives
+    # the same numbers bit for bit (deterministic code path, same inputs)
+    a = solver.solve_mesh(sc, tol=1e-3)
+    b = solve_problem(chemical_problem(sc), 1e-3)
+    for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
+              "pressure", "error_estimate", "contact_angle_parallel"):
+        assert getattr(a, k) == getattr(b, k), k
+    assert a.extra["levels"] == b.extra["levels"]
+
+
+def test_a_level_is_one_resolution_solved():
+    pb = chemical_problem(_unit(60.0)).started("cap")
+    lv = solve_level(pb, 8)
+    assert isinstance(lv, MeshLevel) and lv.rings == 8
+    # hexagonal ring mesh: 1 + 3 n (n + 1) vertices, 6 n on the contact line
+    assert len(lv.X) == 1 + 3 * 8 * 9 and len(lv.line) == 48
+    assert lv.self_similar and not lv.maintenance["rebuilt"]
+    # the minimiser holds the volume exactly (Newton-KKT at V = 1, to round-off)
+    assert abs(lv.values["volume"] - 1.0) < 1e-10
+    assert lv.newton["residual"] <= pb.gtol and lv.quality["inverted"] == 0
+    # a finer level seeded from it converges in fewer Newton steps than from the cap
+    fine_seeded = solve_level(pb, 16, (lv,))
+    fine_cold = solve_level(pb, 16)
+    assert fine_seeded.newton["iterations"] <= fine_cold.newton["iterations"]
+    assert np.allclose(fine_seeded.X, fine_cold.X, atol=1e-7)
+
+
+def test_problem_fields_come_from_the_substrate_model():
+    flat = chemical_problem(_unit(70.0, bond=2.0))
+    assert flat.isotropic and flat.surface is None and flat.order_check_below is None
+    assert flat.bond == 2.0 and flat.start_angle == 70.0 and flat.start_kinds() == ["cap", "axisym"]
+    st = chemical_problem(_unit(60.0, Striped(period=2.0, width=1.0, contact_angle=30.0,
+                                              offset=0.25)))
+    assert not st.isotropic and st.y0 == 0.25 and st.record["y0"] == 0.25
+    assert isinstance(st, MeshProblem)
+
+
+def test_auto_falls_back_to_the_effective_model_by_decision(monkeypatch):
+    # a sinusoid ~20 pitches wide: auto takes the explicit model and both apply; when the
+    # explicit driver raises, the dispatcher asks the effective driver and says why
+    sc = _unit(60.0, Grooved(pitch=0.05, depth=0.005))
+    seen = []
+
+    def explicit(scene, tol, **kw):
+        seen.append("explicit")
+        raise ConvergenceError("explicit model failed here", 3, 0.5, {"scene": scene})
+
+    def effective(scene, tol, **kw):
+        seen.append("effective")
+        return solver.solve_mesh(_unit(60.0), tol, rings=4)
+
+    monkeypatch.setattr(solver, "solve_grooved_explicit", explicit)
+    monkeypatch.setattr(solver, "solve_grooved_effective", effective)
+    r = solver.solve_mesh(sc, 1e-3)
+    assert seen == ["explicit", "effective"]
+    assert r.extra["auto"]["mode"] == "explicit"
+    assert "explicit model failed here" in r.extra["explicit_failure"]
