@@ -56,7 +56,7 @@ import numpy as np
 from ....errors import ConvergenceError, InputError
 from ....physics import wall_tension
 from ...result import wicking_result
-from ..levels import solve_problem
+from ..levels import first_rings, solve_problem
 from ..problem import MeshProblem
 from ..wall import striped_wall
 
@@ -231,11 +231,30 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
     for i, st in enumerate(starts):
         try:
-            return solve_problem(band_problem(scene, b, st, gtol=gtol, maxiter=maxiter), tol,
-                                 rings=rings, extrapolate=extrapolate)
+            pb = band_problem(scene, b, st, gtol=gtol, maxiter=maxiter)
+            if rings is not None:
+                return solve_problem(pb, tol, rings=rings, extrapolate=extrapolate)
+            return _solve_band_to_tol(pb, tol, extrapolate)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
+
+
+def _solve_band_to_tol(pb, tol, extrapolate):
+    """A band solve refined to ``tol`` [-] only when the first level set predicts one
+    refinement of the level loop reaches it (:func:`..richardson.next_rings`); else the
+    first level set, whose estimate above ``tol`` makes the model's answer unconverged.
+
+    Narrow bands near the rivulet regime miss tol by orders of magnitude (measured on the
+    9 uL drop on grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2:
+    estimates 0.21 on 10-40 rings, 0.075 on 20-80), and the level loop then refines up to
+    MAX_RINGS, minutes per level; every start and edge retry repeats that (the solve hung)."""
+    n1 = first_rings(tol, None, extrapolate)
+    r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate)
+    err = float(r.error_estimate)
+    if err <= tol or 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol)) > 2 * n1:
+        return r
+    return solve_problem(pb, tol, extrapolate=extrapolate)
 
 
 # The coarse root only starts the edge search (which needs no accurate start): the coarse
