@@ -1,0 +1,49 @@
+"""The effective groove model just above its regime change (as-deposited width vs Gibbs pinning).
+
+The scene is the one of a bug report: a 9 uL drop, gamma_lv = 0.022 N/m, rho = 790 kg/m^3
+(ethanol-like), theta_Y = 52.66 deg on the CD's grooves (substrate "grooved-polycarbonate"
+of the catalogue), ``solve(scene, method="mesh", tol=1e-2)``. Its pinning band is narrow
+(a rivulet, theta_Y just above the ~51 deg below which the as-deposited width is kept), the
+band solves' mesh estimate misses tol by 10-20x, and the level loop refined every edge
+probe to 160 rings, repeated by every start and edge retry: the solve did not finish in
+300 s. It must now finish within a bounded number of mesh solves and report honestly.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import mixwet.wetting.mesh.substrates.effective as effective
+from mixwet.scenes import substrate_geometry
+from mixwet.wetting.scene import Scene
+from mixwet.wetting.solve import solve
+
+SCENE = Scene(volume=9e-9, surface_tension=0.022, contact_angle=52.66, density=790.0,
+              substrate=substrate_geometry("grooved-polycarbonate"))
+TOL = 1e-2
+
+
+# 25 s measured on the loaded 2-core machine (11 s alone)
+@pytest.mark.slow
+def test_regime_edge_scene_finishes_in_bounded_solves(monkeypatch):
+    calls = []
+    inner = effective.solve_problem
+
+    def counted(problem, tol, **kw):
+        calls.append(kw.get("rings"))
+        return inner(problem, tol, **kw)
+
+    monkeypatch.setattr(effective, "solve_problem", counted)
+    r = solve(SCENE, method="mesh", tol=TOL)
+    # bounded work: 12 band solves were measured after the fix (8 coarse probes, 4 edges);
+    # the bound leaves room for start retries, not for a refinement ladder per probe
+    assert len(calls) <= 40
+    # no band solve refined to the 80-160 rings that made it hang
+    assert max(r.extra["levels"]) <= 80
+    assert r.extra["grooves"] == "effective"
+    # honest: converged only with its estimate within tol, else converged=False
+    if r.converged:
+        assert r.error_estimate <= TOL
+    else:
+        assert r.error_estimate > TOL
+        assert "error estimate" in r.reason
