@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import pytest
 
+import mixwet.wetting.mesh.levels as levels
 import mixwet.wetting.mesh.substrates.effective as effective
 from mixwet.scenes import substrate_geometry
 from mixwet.wetting.scene import Scene
@@ -34,12 +35,20 @@ def test_regime_edge_scene_finishes_in_bounded_solves(monkeypatch):
         return inner(problem, tol, **kw)
 
     monkeypatch.setattr(effective, "solve_problem", counted)
+    level = levels.solve_level
+
+    def capped(problem, n, *a, **kw):
+        # fail at once (an AssertionError is not retried) instead of refining on to 80 and 160
+        # rings (minutes per level); at tol 1e-2 the first level set is 10, 20, 40 rings
+        assert n <= 40, f"a band solve refined to {n} rings"
+        return level(problem, n, *a, **kw)
+
+    monkeypatch.setattr(levels, "solve_level", capped)
     r = solve(SCENE, method="mesh", tol=TOL)
     # bounded work: 12 band solves were measured after the fix (8 coarse probes, 4 edges);
     # the bound leaves room for start retries, not for a refinement ladder per probe
     assert len(calls) <= 40
-    # no band solve refined to the 80-160 rings that made it hang
-    assert max(r.extra["levels"]) <= 80
+    assert max(r.extra["levels"]) <= 40
     assert r.extra["grooves"] == "effective"
     # honest: converged only with its estimate within tol, else converged=False
     if r.converged:
