@@ -241,18 +241,19 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
 
 
 def _solve_band_to_tol(pb, tol, extrapolate):
-    """A band solve refined to ``tol`` [-] only when the first level set predicts one
-    refinement of the level loop reaches it (:func:`..richardson.next_rings`); else the
-    first level set, whose estimate above ``tol`` makes the model's answer unconverged.
+    """A band solve refined to ``tol`` [-] by the level loop only when one doubling of the
+    rings under the h^2 law (the error / 4, the law :func:`..richardson.next_rings` plans
+    with) can reach it from the first level set; else the first level set, whose estimate
+    above ``tol`` makes the model's answer unconverged.
 
-    Narrow bands near the rivulet regime miss tol by orders of magnitude (measured on the
-    9 uL drop on grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2:
-    estimates 0.21 on 10-40 rings, 0.075 on 20-80), and the level loop then refines up to
-    MAX_RINGS, minutes per level; every start and edge retry repeats that (the solve hung)."""
+    Narrow bands near the rivulet regime miss tol by far (the 9 uL drop on
+    grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2: estimates 0.21 on
+    10-40 rings, 0.075 on 20-80), and the level loop then refined up to MAX_RINGS, minutes
+    per level, repeated by every start and edge retry (the solve hung); the grooved main
+    job's band (54.76 deg) refines from 0.035 to 0.0055 in one doubling."""
     n1 = first_rings(tol, None, extrapolate)
     r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate)
-    err = float(r.error_estimate)
-    if err <= tol or 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol)) > 2 * n1:
+    if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
         return r
     return solve_problem(pb, tol, extrapolate=extrapolate)
 
