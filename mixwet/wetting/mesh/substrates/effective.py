@@ -248,9 +248,9 @@ def _solve_band_to_tol(pb, tol, extrapolate):
 
     Narrow bands near the rivulet regime miss tol by far (the 9 uL drop on
     grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2: estimates 0.21 on
-    10-40 rings, 0.075 on 20-80), and the level loop then refined up to MAX_RINGS, minutes
-    per level, repeated by every start and edge retry (the solve hung); the grooved main
-    job's band (54.76 deg) refines from 0.035 to 0.0055 in one doubling."""
+    10-40 rings, 0.075 on 20-80): the level loop would refine them up to MAX_RINGS, minutes
+    per level, once per start and edge retry. The grooved main job's band (54.76 deg)
+    refines from 0.035 to 0.0055 in one doubling."""
     n1 = first_rings(tol, None, extrapolate)
     r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate)
     if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
