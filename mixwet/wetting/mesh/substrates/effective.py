@@ -56,7 +56,7 @@ import numpy as np
 from ....errors import ConvergenceError, InputError
 from ....physics import wall_tension
 from ...result import wicking_result
-from ..levels import solve_problem
+from ..levels import first_rings, solve_problem
 from ..problem import MeshProblem
 from ..wall import striped_wall
 
@@ -231,11 +231,31 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
     for i, st in enumerate(starts):
         try:
-            return solve_problem(band_problem(scene, b, st, gtol=gtol, maxiter=maxiter), tol,
-                                 rings=rings, extrapolate=extrapolate)
+            pb = band_problem(scene, b, st, gtol=gtol, maxiter=maxiter)
+            if rings is not None:
+                return solve_problem(pb, tol, rings=rings, extrapolate=extrapolate)
+            return _solve_band_to_tol(pb, tol, extrapolate)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
+
+
+def _solve_band_to_tol(pb, tol, extrapolate):
+    """A band solve refined to ``tol`` [-] by the level loop only when one doubling of the
+    rings under the h^2 law (the error / 4, the law :func:`..richardson.next_rings` plans
+    with) can reach it from the first level set; else the first level set, whose estimate
+    above ``tol`` makes the model's answer unconverged.
+
+    Narrow bands near the rivulet regime miss tol by far (the 9 uL drop on
+    grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2: estimates 0.21 on
+    10-40 rings, 0.075 on 20-80): the level loop would refine them up to MAX_RINGS, minutes
+    per level, once per start and edge retry. The grooved main job's band (54.76 deg)
+    refines from 0.035 to 0.0055 in one doubling."""
+    n1 = first_rings(tol, None, extrapolate)
+    r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate)
+    if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
+        return r
+    return solve_problem(pb, tol, extrapolate=extrapolate)
 
 
 # The coarse root only starts the edge search (which needs no accurate start): the coarse
