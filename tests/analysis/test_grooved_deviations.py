@@ -54,20 +54,17 @@ def _frame(**cols):
     return pd.DataFrame(base)
 
 
-def test_extents_on_a_smooth_surface_are_refused():
-    m = _frame(diameter_perpendicular_m=[4.6e-3, 4.7e-3, 4.8e-3])
+@pytest.mark.parametrize("column, values, surface, named", [
+    # extents on a smooth surface; one flat diameter on grooves (values: SYNTHETIC)
+    ("diameter_perpendicular_m", [4.6e-3, 4.7e-3, 4.8e-3], "smooth", "surface='grooved'"),
+    ("diameter_m", [6e-3, 6.5e-3, 7e-3], "grooved", "diameter_parallel_m"),
+])
+def test_footprint_columns_that_do_not_fit_the_surface_are_refused(column, values, surface,
+                                                                   named):
     with pytest.raises(InputError) as e:
-        run_deviations("methanol-ethanol", measured=m, surface="smooth")
-    assert e.value.parameter == "measured" and e.value.value == "diameter_perpendicular_m"
-    assert "surface='grooved'" in e.value.valid
-
-
-def test_one_flat_diameter_on_grooves_is_refused():
-    m = _frame(diameter_m=[6e-3, 6.5e-3, 7e-3])
-    with pytest.raises(InputError) as e:
-        run_deviations("methanol-ethanol", measured=m, surface="grooved")
-    assert e.value.parameter == "measured" and e.value.value == "diameter_m"
-    assert "diameter_parallel_m" in e.value.valid
+        run_deviations("methanol-ethanol", measured=_frame(**{column: values}), surface=surface)
+    assert e.value.parameter == "measured" and e.value.value == column
+    assert named in e.value.valid
 
 
 def test_cap_footprints_on_grooves_are_refused():
