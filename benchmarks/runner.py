@@ -78,8 +78,11 @@ def run_bench(out, quick: bool = False, timeout: float | None = None, *, echo=pr
     _check_out(out)
     cmd = ([sys.executable, str(HERE / "runner.py"), str(out)] + (["--quick"] if quick else [])
            + (["--only", ",".join(only)] if only else []))
+    # every script measures this checkout's mixwet, installed or not
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(HERE.parent)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
     proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, bufsize=1)
+                            text=True, bufsize=1, env=env)
 
     def pump():
         for line in proc.stdout:

@@ -147,7 +147,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = 
         Contact angle [deg] (Young angle of the scene).
     bond : float
         Bond number rho g V^(2/3) / gamma [-].
-    substrate_kind : {"flat", "striped", "grooved"}
+    substrate_kind : {"flat", "striped", "uncalibrated"}
     period : float, optional
         Stripe period over V^(1/3) [-] (striped substrates).
 
