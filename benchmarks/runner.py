@@ -272,13 +272,21 @@ def _step_tiers(out: Path, quick: bool, res: dict):
     _plot_tiers(out / "tiers_time_vs_error.png", rows)
 
 
-def _plot_tiers(path, rows):
+def _pyplot():
+    """matplotlib.pyplot on the Agg backend, or None where matplotlib is not installed."""
     try:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
+        return None
+    return plt
+
+
+def _plot_tiers(path, rows):
+    plt = _pyplot()
+    if plt is None:
         return
     fig, axs = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for ax, bond in zip(axs, (0.0, 1.0), strict=True):
@@ -351,12 +359,8 @@ def _step_stability(out: Path, quick: bool, res: dict):
 
 
 def _plot_cold(path, rows):
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
+    plt = _pyplot()
+    if plt is None:
         return
     fig, ax = plt.subplots(figsize=(7, 3.2))
     ax.barh([r["command"] for r in rows], [r["median_s"] for r in rows], color="C0")
@@ -372,12 +376,8 @@ def _plot_cold(path, rows):
 
 
 def _plot_mesh_cost(path, runs):
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
+    plt = _pyplot()
+    if plt is None:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
     for i, c in enumerate(sorted({r["c"] for r in runs})):

@@ -106,12 +106,3 @@ def test_next_rings_aims_at_tol_and_at_most_doubles():
     scale = 2e-3 / predicted_estimate(8, 60.0, 0.0)
     assert scale * predicted_estimate(n, 60.0, 0.0) <= 1e-3 / 1.5
     assert next_rings(8, 1.0, 1e-5, 60.0, 0.0) == 16
-
-
-def test_striped_plan_resolves_the_stripes():
-    # 1 uL at 60 deg on stripes of period 0.5 mm (V^(1/3) = 1 mm): 2 pi a / period = 12.5
-    # periods along the line (a = 0.99746 from the exact cap), so 6 n1 >= 11.5 x 12.5
-    # contact-line vertices needs n1 >= 24 (even: 26); the wide benchmark stripes
-    # (period 3, 2.1 periods) need no floor beyond the law
-    assert plan_rings(1e-2, 60.0, 1.0, "striped", 0.5) == 26
-    assert plan_rings(1e-2, 60.0, 1.0, "striped", 3.0) == plan_rings(1e-2, 60.0, 1.0, "striped")

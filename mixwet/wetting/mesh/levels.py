@@ -51,7 +51,7 @@ def first_rings(tol: float, rings: int | None, extrapolate: bool,
         return int(rings)
     if extrapolate and problem is not None:
         return plan_rings(tol, float(problem.scene.contact_angle), problem.bond,
-                          problem.resolution_law, problem.period)
+                          problem.resolution_law)
     return rings_for_tol(tol) if extrapolate else max(4, 2 * math.ceil(math.sqrt(0.25 / tol) / 2))
 
 

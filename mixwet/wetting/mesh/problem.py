@@ -95,15 +95,13 @@ class MeshProblem:
         Relative projected-gradient norm that counts as the discrete minimum [-].
     maxiter : int
         Newton iterations per level.
-    resolution_law : {"flat", "striped", "uncalibrated"}
+    resolution_law : {"flat", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
         law with its 20-ring floor. Stripes use it too: on the stability grid's 75 deg
-        stripe (width/period 0.2, Bo 1, tol 1e-3) the striped law's 13/26/52 levels had an
-        estimate of 1.1e-4 against a change of 1.6e-4 to a finer solve.
-    period : float, optional
-        Stripe period over V^(1/3) [-] (striped problems: the plan keeps enough
-        contact-line vertices per period).
+        stripe (width/period 0.2, Bo 1, tol 1e-3) a striped law fitted on one scene
+        chose 13/26/52 levels whose estimate, 1.1e-4, fell below the 1.6e-4 change to a
+        finer solve.
     record : dict
         What the substrate model reports in ``DropResult.extra`` (e.g. the stripe
         smoothing, the groove state).
@@ -130,7 +128,6 @@ class MeshProblem:
     gtol: float = 1e-10
     maxiter: int = 60
     resolution_law: str = "uncalibrated"
-    period: float | None = None
     record: dict = field(default_factory=dict)
     start: str | None = None
     profile: tuple | None = None

@@ -13,7 +13,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 
-__all__ = ["rings_for_tol", "plan_rings", "cap_base_radius", "next_rings", "predicted_estimate",
+__all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate",
            "extrapolate_levels", "estimate", "check_asymptotic", "observed_orders"]
 
 # Safety factor of the grid convergence index for two-grid estimates with an assumed order
@@ -27,7 +27,8 @@ _EST_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height", 
 
 # Floor of the resolution for substrates whose estimate law is not calibrated (grooves,
 # explicit and effective): there the levels 10/20/40 are the coarsest measured to be in the
-# asymptotic range. Flat and striped substrates plan from the calibrated law instead.
+# asymptotic range (stripes too: see MeshProblem.resolution_law). Flat substrates plan
+# from the calibrated law instead.
 _MIN_RINGS = 20
 # Old h^2 law of the n/2n extrapolated base radius (theta = 60 deg, Bo 0 and 1): 9e-5 at
 # n = 8, falling as n^-3.3, times 1.5; kept for the grooved floor above.
@@ -48,9 +49,6 @@ _LAW_B = np.array([[6.5e-3, 6.0e-3, 1.0e-2], [9.3e-3, 6.5e-3, 1.8e-3], [1.15e-2,
                    [1.85e-2, 1.28e-2, 2.3e-3], [2.39e-2, 1.63e-2, 2.5e-3],
                    [5.96e-2, 3.04e-2, 2.5e-3], [0.107, 4.94e-2, 2.8e-3],
                    [0.374, 0.253, 2.25e-2], [0.371, 0.422, 0.169], [0.589, 0.184, 0.499]])
-# Striped substrates: the benchmark scene (stripes at 50 deg, period 3, width 1, V = 1,
-# Young angle 60 deg) had 1.0-2.4x the flat estimate at n1 = 8..24 (its own grid, same script)
-_LAW_STRIPED = 2.5
 # the plan aims at tol / _PLAN_MARGIN: the law under-predicts the estimate by up to 1.9x
 _PLAN_MARGIN = 1.5
 _MIN_PLAN_RINGS = 4
@@ -68,12 +66,10 @@ def _law(theta_deg: float, bond: float) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def predicted_estimate(n1: int, theta_deg: float, bond: float, substrate_kind: str = "flat"
-                       ) -> float:
-    """Error estimate [-] the calibrated law predicts for the levels n1/2, n1, 2 n1.
-
-    E(n1) = k (A n1^-4 + B n1^-2) with A, B from the calibration grid (theta, Bo) and k = 1
-    on flat substrates, 2.5 on striped ones.
+def predicted_estimate(n1: int, theta_deg: float, bond: float) -> float:
+    """Error estimate [-] the calibrated law predicts for the levels n1/2, n1, 2 n1 of a drop
+    on a flat substrate: E(n1) = A n1^-4 + B n1^-2 with A, B from the calibration grid
+    (theta, Bo).
 
     Examples
     --------
@@ -81,9 +77,8 @@ def predicted_estimate(n1: int, theta_deg: float, bond: float, substrate_kind: s
     9.6e-05
     """
     A, B = _law(theta_deg, bond)
-    k = _LAW_STRIPED if substrate_kind == "striped" else 1.0
     n = float(n1)
-    return k * (A * n ** -4 + B * n ** -2)
+    return A * n ** -4 + B * n ** -2
 
 
 def rings_for_tol(tol: float) -> int:
@@ -106,38 +101,12 @@ def _first_even(pred, tol, n_from, n_to):
     return n
 
 
-# Striped substrates: at least this many contact-line vertices per stripe period on the
-# middle level. Measured (1 uL, theta 60 deg, Bo 1, stripes at 75 deg, period 0.5 mm, width
-# fraction 0.5, 12.5 periods along the line; against a 48-ring solve): the estimate missed
-# the change by 1.0x and 1.4x at 12 and 16 rings (5.8 and 7.7 vertices per period) and held
-# (true/estimate 0.13) at 24 rings (11.5); the benchmark scene (2.1 periods) holds from 4.
-_LINE_VERTICES_PER_PERIOD = 11.5
-
-
-def cap_base_radius(theta_deg: float) -> float:
-    """Base radius [-] of the spherical cap of unit volume at contact angle theta_deg [deg]:
-    a = R sin(theta), V = pi R^3 (2 - 3 cos(theta) + cos(theta)^3) / 3 = 1.
-
-    Examples
-    --------
-    >>> round(cap_base_radius(60.0), 10)   # surface-evolver.md: a = 0.9974575453
-    0.9974575453
-    """
-    t = math.radians(float(theta_deg))
-    c = math.cos(t)
-    R = (3.0 / (math.pi * (2.0 - 3.0 * c + c ** 3))) ** (1.0 / 3.0)
-    return R * math.sin(t)
-
-
-def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = "flat",
-               period: float | None = None) -> int:
+def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> int:
     """Middle ring count n1 (even) of the first try for a requested tolerance.
 
-    Flat and striped substrates: the smallest n1 >= 4 whose predicted estimate
-    (:func:`predicted_estimate`) is below tol / 1.5; on stripes of ``period`` (scaled by
-    V^(1/3)) also at least 11.5 contact-line vertices (6 n1 on the line) per period along
-    the cap's contact line, 2 pi a / period periods. Other substrates (grooves): the old
-    h^2 law with its 20-ring floor (:func:`rings_for_tol`).
+    ``law`` "flat": the smallest n1 >= 4 whose predicted estimate (:func:`predicted_estimate`)
+    is below tol / 1.5. "uncalibrated" (stripes, grooves): the old h^2 law with its 20-ring
+    floor (:func:`rings_for_tol`).
 
     Parameters
     ----------
@@ -147,31 +116,26 @@ def plan_rings(tol: float, theta_deg: float, bond: float, substrate_kind: str = 
         Contact angle [deg] (Young angle of the scene).
     bond : float
         Bond number rho g V^(2/3) / gamma [-].
-    substrate_kind : {"flat", "striped", "uncalibrated"}
-    period : float, optional
-        Stripe period over V^(1/3) [-] (striped substrates).
+    law : {"flat", "uncalibrated"}
+        The problem's resolution law (:class:`.problem.MeshProblem`).
 
     Examples
     --------
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
     (10, 20, 50)
     """
-    if substrate_kind not in ("flat", "striped"):
+    if law != "flat":
         return rings_for_tol(tol)
-    lo = _MIN_PLAN_RINGS
-    if substrate_kind == "striped" and period:
-        periods = 2.0 * math.pi * cap_base_radius(theta_deg) / float(period)
-        lo = max(lo, 2 * math.ceil(_LINE_VERTICES_PER_PERIOD * periods / 12.0 - 1e-9))
-    return _first_even(lambda n: predicted_estimate(n, theta_deg, bond, substrate_kind),
-                       tol / _PLAN_MARGIN, lo, max(lo, 128))
+    return _first_even(lambda n: predicted_estimate(n, theta_deg, bond), tol / _PLAN_MARGIN,
+                       _MIN_PLAN_RINGS, 128)
 
 
 def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
-               bond: float = 0.0, substrate_kind: str = "flat") -> int:
+               bond: float = 0.0, law: str = "flat") -> int:
     """Middle ring count of the next try when the estimate ``err`` [-] missed ``tol`` [-].
 
-    With the scene (flat or striped): the calibrated law scaled to the measured estimate,
-    err / E_law(n1), is solved for tol / 1.5. Without it (grooves): the slowest outputs fall
+    With the scene and the "flat" law: the calibrated law scaled to the measured estimate,
+    err / E_law(n1), is solved for tol / 1.5. Otherwise (stripes, grooves): the slowest outputs fall
     as h^2, aim there with 15 % margin. Never more than doubling (a coarse estimate may be
     pre-asymptotic and far too large), at least n1 + 2.
 
@@ -183,10 +147,10 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     12
     """
     hi = 2 * n1
-    if theta_deg is None or substrate_kind not in ("flat", "striped"):
+    if theta_deg is None or law != "flat":
         return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
-    scale = err / predicted_estimate(n1, theta_deg, bond, substrate_kind)
-    return _first_even(lambda n: scale * predicted_estimate(n, theta_deg, bond, substrate_kind),
+    scale = err / predicted_estimate(n1, theta_deg, bond)
+    return _first_even(lambda n: scale * predicted_estimate(n, theta_deg, bond),
                        tol / _PLAN_MARGIN, n1 + 2, hi)
 
 
