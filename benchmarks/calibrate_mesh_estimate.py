@@ -13,7 +13,9 @@ The calibration angles (20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg) differ 
 angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
 
 Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check]``
-(``--check``: the held-out grid of the tests' angles and Bond numbers)
+(``--check``: the held-out grid of the tests' angles and Bond numbers); ``... table.csv --fit``
+recomputes the estimate of every solve of a written table from its raw levels and refits
+the law of richardson.py (``_LAW_A``, ``_LAW_B``) on it
 (about 5 minutes for the flat grid on a 2-core machine).
 """
 
@@ -26,6 +28,7 @@ import time
 from mixwet.wetting.axisym import solve_axisym
 from mixwet.wetting.cap import cap_geometry
 from mixwet.wetting.mesh import solve_mesh
+from mixwet.wetting.mesh.richardson import estimate, extrapolate_levels
 from mixwet.wetting.scene import Scene
 from mixwet.wetting.substrate import Striped
 
@@ -83,9 +86,66 @@ def _rows(label, theta, bond, sc, ref, rings):
     return out
 
 
+def _solves(path):
+    """Per solve of a table written by this script: (theta, bond, n1, vertices, raw {key:
+    3 values}, true {key: error})."""
+    by = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["key"] == "FAILED" or row["scene"] != "flat":
+                continue
+            k = (float(row["theta"]), float(row["bond"]), int(row["n1"]))
+            e = by.setdefault(k, {"vertices": [int(v) for v in row["vertices"].split("/")],
+                                  "raw": {}, "true": {}})
+            e["raw"][row["key"]] = [float(row[f"raw{i}"]) for i in range(3)]
+            e["true"][row["key"]] = float(row["true"])
+    return by
+
+
+def _estimate_of(n1, sol, calibrated=True):
+    """The flat substrate's error estimate [-] of one solve recomputed from its raw levels
+    with mixwet's own functions (mixwet.wetting.mesh.richardson)."""
+    ns = [n1 // 2, n1, 2 * n1]
+    rows = [{"vals": {k: v[i] for k, v in sol["raw"].items()},
+             "hex": nv == 1 + 3 * n * (n + 1)} for i, (n, nv) in enumerate(zip(ns, sol["vertices"]))]
+    keys, best, err_vec, _ = extrapolate_levels(rows, ns, True, calibrated=calibrated)
+    return estimate(keys, best, err_vec)
+
+
+def fit(path):
+    """Refit the law E(n1) = A n1^-4 + B n1^-2 of the estimate per (theta, Bo) on a table of
+    this script, in log space, and print true / estimate over the table (the tables of the
+    calibration grid and of ``--check`` both)."""
+    import numpy as np
+    from scipy.optimize import least_squares
+
+    by = _solves(path)
+    ratio = {}
+    for (th, bo, n1), sol in sorted(by.items()):
+        E = _estimate_of(n1, sol)
+        ratio[(th, bo, n1)] = (max(sol["true"].values()) / E, E)
+    r = np.array([v[0] for v in ratio.values()])
+    print(f"{path}: {len(r)} solves, true/estimate median {np.median(r):.3f}, "
+          f"max {r.max():.3f}, above 1: {int((r > 1).sum())}")
+    for th, bo in sorted({k[:2] for k in ratio}):
+        ns = np.array([k[2] for k in ratio if k[:2] == (th, bo)], float)
+        E = np.array([ratio[(th, bo, int(n))][1] for n in ns])
+
+        def res(q, ns=ns, E=E):
+            return np.log(np.exp(q[0]) * ns ** -4 + np.exp(q[1]) * ns ** -2) - np.log(E)
+
+        q = least_squares(res, [0.0, -4.0]).x
+        worst = float(np.exp(np.abs(res(q)).max()))
+        print(f"theta {th:5.1f} Bo {bo:.3g}: A {np.exp(q[0]):.3g} B {np.exp(q[1]):.3g} "
+              f"(within a factor {worst:.2f})")
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     path = next((a for a in argv if a.endswith(".csv")), "speed_grid.csv")
+    if "--fit" in argv:
+        fit(path)
+        return
     rows = []
     if "--striped" in argv:
         sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,

@@ -1,7 +1,8 @@
 """The mesh tier chooses its resolution for the asked tol, and its estimate is tight.
 
-Held-out scenes: the estimate law in mixwet.wetting.mesh.richardson was calibrated on the
-angles 20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg (benchmarks/calibrate_mesh_estimate.py);
+Held-out scenes: the estimate's coefficients and its law in mixwet.wetting.mesh.richardson
+were calibrated on the angles 20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg
+(benchmarks/calibrate_mesh_estimate.py);
 these tests use 30, 60 and 90 deg. References: the exact spherical cap
 (mixwet.wetting.cap.cap_geometry, closed form) at Bo = 0 and the axisymmetric Young-Laplace
 tier (mixwet.wetting.axisym.solve_axisym at tol 1e-11, 1e-7 of the tolerances checked) at
@@ -60,7 +61,7 @@ def test_estimate_safe_and_tol_honoured(solved):
 
 
 def test_estimate_tight(solved):
-    # measured on these scenes: true / estimate 0.15-0.44, median 0.29 (the worst output
+    # measured on these scenes: true / estimate 0.23-0.42, median 0.33 (the worst output
     # against the one estimate); bounds with a factor ~1.5 of margin
     ratios = [_worst(r, ref) / r.error_estimate for _, r, ref in solved]
     assert min(ratios) >= 0.1, ratios
@@ -69,7 +70,7 @@ def test_estimate_tight(solved):
 
 def test_answer_near_tol(solved):
     # asked for 1e-3, answered at 1e-3: the estimate within a factor 4 of tol (measured
-    # 0.31-0.81 of it), not the 20-ring floor's 5e-5
+    # 0.30-0.74 of it), not the 20-ring floor's 5e-5
     for (_, _, tol), r, _ in solved:
         if tol == 1e-3:
             assert r.error_estimate >= 0.25 * tol, r.error_estimate

@@ -294,8 +294,9 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         lv = [sols[n] for n in ns]
         spoke = () if problem.isotropic or not all(s.self_similar for s in lv) else (
             "base_diameter_parallel",)
-        keys, best, err_vec, raw = extrapolate_levels([s.richardson_row() for s in lv], ns,
-                                                      extrapolate, spoke)
+        keys, best, err_vec, raw = extrapolate_levels(
+            [s.richardson_row() for s in lv], ns, extrapolate, spoke,
+            calibrated=problem.resolution_law == "flat")
         if problem.order_check_below is not None:
             # lines pinned at groove or stripe edges: levels need not converge like h^2
             err_vec = observed_order_error(raw, err_vec, keys, skip=spoke,

@@ -14,7 +14,7 @@ import numpy as np
 from ...errors import ConvergenceError
 
 __all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate",
-           "extrapolate_levels", "estimate", "check_asymptotic", "observed_orders"]
+           "extrapolate_levels", "calibrated_coefficients", "estimate", "check_asymptotic", "observed_orders"]
 
 # Safety factor of the grid convergence index for two-grid estimates with an assumed order
 # (Roache, "Quantification of uncertainty in computational fluid dynamics", Annu. Rev. Fluid
@@ -36,19 +36,32 @@ _RICH_C, _RICH_P = 1.5 * 9e-5 * 8 ** 3.3, 3.3
 
 # Calibrated law of the error estimate E(n1) ~ A n1^-4 + B n1^-2 (levels n1/2, n1, 2 n1;
 # the n^-4 term is the pre-asymptotic part, the n^-2 one the apex height's remainder),
-# fitted per (theta, Bo) on n1 = 6..32 (benchmarks/calibrate_mesh_estimate.py, flat
-# substrate, V = 1, 30 scenes at theta 20-150 deg, Bo 0, 1, 5; the fit is within a factor
-# 1.9 of the measured estimate everywhere). Rows: theta [deg]; columns (A, B) at Bo = 0, 1, 5.
+# fitted per (theta, Bo) in log space on n1 = 4..32 (benchmarks/calibrate_mesh_estimate.py
+# --fit, flat substrate, V = 1, 30 scenes at theta 20-150 deg, Bo 0, 1, 5; within a factor
+# 1.75 of the estimate it predicts at 26 scenes, 2.0-2.5 at 150 deg, 3.3 at Bo 5 and 20-40
+# deg). Rows: theta [deg]; columns (A, B) at Bo = 0, 1, 5.
 _LAW_THETA = np.array([20.0, 40.0, 50.0, 70.0, 80.0, 100.0, 110.0, 130.0, 140.0, 150.0])
 _LAW_BOND = np.array([0.0, 1.0, 5.0])
-_LAW_A = np.array([[1.91, 1.43, 3.52], [2.10, 1.66, 1.95], [2.25, 1.80, 1.79],
-                   [2.84, 2.19, 1.87], [3.42, 2.45, 1.92], [9.29, 7.89, 1.80],
-                   [6.21, 5.36, 2.12], [9.32, 14.8, 2.83], [30.6, 15.5, 15.2],
-                   [101.0, 76.2, 12.2]])
-_LAW_B = np.array([[6.5e-3, 6.0e-3, 1.0e-2], [9.3e-3, 6.5e-3, 1.8e-3], [1.15e-2, 8.1e-3, 1.8e-3],
-                   [1.85e-2, 1.28e-2, 2.3e-3], [2.39e-2, 1.63e-2, 2.5e-3],
-                   [5.96e-2, 3.04e-2, 2.5e-3], [0.107, 4.94e-2, 2.8e-3],
-                   [0.374, 0.253, 2.25e-2], [0.371, 0.422, 0.169], [0.589, 0.184, 0.499]])
+_LAW_A = np.array([[1.3, 0.877, 3.04],
+                   [1.42, 1.11, 2.11],
+                   [1.52, 1.2, 1.12],
+                   [1.81, 1.38, 1.14],
+                   [2, 1.47, 1.19],
+                   [9.89, 9.61, 1.16],
+                   [8.85, 5.54, 1.28],
+                   [20.4, 20.5, 0.921],
+                   [41.9, 19.6, 13.8],
+                   [116, 69.2, 4.91]])
+_LAW_B = np.array([[0.0082, 0.00689, 0.0131],
+                   [0.011, 0.0075, 0.00242],
+                   [0.0132, 0.00909, 0.00296],
+                   [0.0207, 0.014, 0.00344],
+                   [0.0268, 0.0176, 0.00372],
+                   [0.0628, 0.0277, 0.00363],
+                   [0.107, 0.0596, 0.00421],
+                   [0.334, 0.245, 0.0291],
+                   [0.382, 0.413, 0.182],
+                   [0.772, 0.273, 0.588]])
 # the plan aims at tol / _PLAN_MARGIN: the law under-predicts the estimate by up to 1.9x
 _PLAN_MARGIN = 1.5
 _MIN_PLAN_RINGS = 4
@@ -74,7 +87,7 @@ def predicted_estimate(n1: int, theta_deg: float, bond: float) -> float:
     Examples
     --------
     >>> round(predicted_estimate(16, 60.0, 0.0), 6)
-    9.6e-05
+    9e-05
     """
     A, B = _law(theta_deg, bond)
     n = float(n1)
@@ -122,7 +135,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> 
     Examples
     --------
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
-    (10, 20, 50)
+    (8, 20, 52)
     """
     if law != "flat":
         return rings_for_tol(tol)
@@ -182,7 +195,35 @@ def check_asymptotic(keys, best, raw, err, levels, scene):
                                 "raw": {k: raw[:, j].tolist() for j, k in enumerate(keys)}})
 
 
-def extrapolate_levels(sols, levels, extrapolate, log_keys=()):
+# Calibrated coefficients of the flat substrate's estimate on self-similar (hexagonal) ring
+# families, err = c |R(n1, 2 n1) - R(n1/2, n1)|: c = min(3/7, 0.2 (n1/4)^0.3) for the base
+# diameters, areas, energy and pressure and c = min(1, 0.05 n1^0.9) for the apex height (the
+# grid convergence index above gives 3/7 and 1). Fitted on the calibration grid of
+# benchmarks/calibrate_mesh_estimate.py (theta 20-80 deg, Bo 0, 1, 5, n1 4-32: the
+# coefficients with the largest median true/estimate whose worst case stays at the GCI's,
+# 0.78); on the held-out grid (30, 60, 90 deg, Bo 0, 1, 1.59) true/estimate has median
+# 0.45, worst 0.71 (GCI: 0.26, 0.54). At small n1 the GCI overstates the error most: the
+# coarsest level n1/2 is pre-asymptotic, most of all for the apex height.
+_CAL_INT = (0.25, 0.3, 3.0 / 7.0)
+_CAL_HEIGHT = (0.15, 0.7, 1.0)
+
+
+def calibrated_coefficients(keys, n1: int) -> np.ndarray:
+    """Coefficients c of the flat substrate's calibrated estimate c |R2 - R1| per output
+    (keys) at the middle ring count ``n1`` [-] (self-similar ring families only).
+
+    Examples
+    --------
+    >>> calibrated_coefficients(["height", "energy"], 8).round(4).tolist()
+    [0.6431, 0.3078]
+    """
+    n = float(n1)
+    ci = min(_CAL_INT[2], _CAL_INT[0] * (n / 4.0) ** _CAL_INT[1])
+    ch = min(_CAL_HEIGHT[2], _CAL_HEIGHT[0] * n ** _CAL_HEIGHT[1])
+    return np.array([ch if k == "height" else ci for k in keys])
+
+
+def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False):
     """Richardson over the levels: h^2 for lengths, areas, energy and pressure (linear
     elements); (h, h^2) for the contact angles, whose raw error is O(h); (h^2, h^2 ln h)
     for the outputs in ``log_keys``.
@@ -199,7 +240,9 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=()):
     Diameters from the Fourier fit over all angles (flat substrates) average the spokes
     out and keep the h^2 law.
     Outputs whose levels are not in the asymptotic range (observed order below 1 or
-    oscillating, :func:`observed_orders`) get at least their last raw change as estimate."""
+    oscillating, :func:`observed_orders`) get at least their last raw change as estimate.
+    ``calibrated`` (flat substrates, the "flat" resolution law): on self-similar ring
+    families the coefficients of :func:`calibrated_coefficients` replace the GCI's."""
     keys = list(sols[0]["vals"])
     raw = np.array([[sol["vals"][k] for k in keys] for sol in sols])   # (levels, keys)
     h = 1.0 / np.array(levels, float)
@@ -221,7 +264,10 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=()):
         # theta = 150, Bo = 5). Outside the asymptotic range see _not_asymptotic.
         hexa = all(sol.get("hex", True) for sol in sols)
         p = np.array([2.0 if (k == "height" or not hexa) else 3.0 for k in keys])
-        err_vec = _GCI_FS * np.abs(best - rich(0, 1)) / (2.0 ** p - 1.0)
+        if calibrated and hexa:
+            err_vec = calibrated_coefficients(keys, levels[1]) * np.abs(best - rich(0, 1))
+        else:
+            err_vec = _GCI_FS * np.abs(best - rich(0, 1)) / (2.0 ** p - 1.0)
         err_vec = np.maximum(err_vec, _not_asymptotic(raw, keys))
         A = np.stack([np.ones(3), h, h * h], 1)
         ang = np.linalg.solve(A, raw)[0]
