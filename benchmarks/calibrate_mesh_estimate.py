@@ -107,7 +107,8 @@ def _estimate_of(n1, sol, calibrated=True):
     with mixwet's own functions (mixwet.wetting.mesh.richardson)."""
     ns = [n1 // 2, n1, 2 * n1]
     rows = [{"vals": {k: v[i] for k, v in sol["raw"].items()},
-             "hex": nv == 1 + 3 * n * (n + 1)} for i, (n, nv) in enumerate(zip(ns, sol["vertices"]))]
+             "hex": nv == 1 + 3 * n * (n + 1)}
+            for i, (n, nv) in enumerate(zip(ns, sol["vertices"], strict=True))]
     keys, best, err_vec, _ = extrapolate_levels(rows, ns, True, calibrated=calibrated)
     return estimate(keys, best, err_vec)
 

@@ -5,7 +5,7 @@ dispatcher (docs/architecture.md)."""
 import numpy as np
 import pytest
 
-from mixwet.errors import ConvergenceError
+from mixwet.errors import ConvergenceError, InputError
 from mixwet.wetting.mesh import MeshLevel, MeshProblem, solver
 from mixwet.wetting.mesh.levels import solve_level, solve_problem
 from mixwet.wetting.mesh.substrates.chemical import chemical_problem
@@ -22,10 +22,11 @@ def _unit(theta, sub=None, bond=0.0):
 @pytest.mark.parametrize("sc", [_unit(60.0, bond=1.0),
                                 _unit(60.0, Striped(period=2.0, width=1.0, contact_angle=30.0))])
 def test_solve_mesh_is_its_substrate_problem_solved(sc):
-    # solve_mesh only validates and dispatches: the same problem through the level loop gives
-    # the same numbers bit for bit (deterministic code path, same inputs)
+    # solve_mesh only validates, picks Newton's stopping gradient for the tol and dispatches:
+    # the same problem through the level loop gives the same numbers bit for bit
+    # (deterministic code path, same inputs)
     a = solver.solve_mesh(sc, tol=1e-3)
-    b = solve_problem(chemical_problem(sc), 1e-3)
+    b = solve_problem(chemical_problem(sc, gtol=solver.newton_gtol(1e-3)), 1e-3)
     for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
               "pressure", "error_estimate", "contact_angle_parallel"):
         assert getattr(a, k) == getattr(b, k), k
@@ -79,3 +80,24 @@ def test_auto_falls_back_to_the_effective_model_by_decision(monkeypatch):
     assert seen == ["explicit", "effective"]
     assert r.extra["auto"]["mode"] == "explicit"
     assert "explicit model failed here" in r.extra["explicit_failure"]
+
+
+@pytest.mark.parametrize("sc", [_unit(30.0, bond=5.0), _unit(120.0, bond=1.0),
+                                _unit(60.0, Striped(period=3.0, width=1.0, contact_angle=50.0))])
+def test_newton_stops_where_the_tol_no_longer_sees_it(sc):
+    # Newton's stopping gradient follows tol (1e-6 at tol 1e-3): against levels converged to
+    # 1e-12 the outputs move by far less than tol (measured <= 1.2e-7 relative) and the
+    # resolution chosen is the same
+    a = solver.solve_mesh(sc, tol=1e-3)
+    b = solver.solve_mesh(sc, tol=1e-3, gtol=1e-12)
+    assert a.extra["levels"] == b.extra["levels"]
+    for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
+              "pressure", "contact_area"):
+        assert abs(getattr(a, k) / getattr(b, k) - 1.0) < 1e-6, k
+    assert abs(a.error_estimate / b.error_estimate - 1.0) < 1e-2
+    assert sum(a.extra["newton_iterations"]) <= sum(b.extra["newton_iterations"])
+
+
+def test_gtol_out_of_range_names_it():
+    with pytest.raises(InputError, match="gtol"):
+        solver.solve_mesh(_unit(60.0), tol=1e-3, gtol=0.0)

@@ -24,7 +24,7 @@ from .substrates.chemical import chemical_problem
 from .substrates.effective import solve_grooved_effective
 from .substrates.grooves import auto_choice, effective_applies, solve_grooved_explicit
 
-__all__ = ["solve_mesh", "solve_grooved", "rings_for_tol"]
+__all__ = ["solve_mesh", "solve_grooved", "newton_gtol", "rings_for_tol"]
 
 _DEFAULT_TOL = 1e-4   # the tol of solve_mesh when neither tol nor rings is given
 
@@ -63,8 +63,28 @@ def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int
     return r.replace(extra=dict(r.extra, auto=choice_, **more))
 
 
+def newton_gtol(tol: float | None) -> float:
+    """Newton's stopping gradient [-] for a flat or striped solve to ``tol`` [-]: 1e-3 tol,
+    within 1e-10 (also without a tol) and 1e-6.
+
+    Measured against fully converged levels (gtol 1e-12; flat 30 deg Bo 5, 60 deg, 120 deg
+    Bo 1 and the striped benchmark scene at 8 and 16 rings): the outputs differ by at most
+    1.2e-7 relative at gtol 1e-6 (1.3e-6 at 1e-5) and the error estimate by 1.2e-3 of
+    itself, far below the tol asked. Newton then skips its last step, which only squared an
+    already negligible residual.
+
+    Examples
+    --------
+    >>> newton_gtol(1e-3), newton_gtol(1e-5), newton_gtol(None), newton_gtol(1e-9)
+    (1e-06, 1e-08, 1e-10, 1e-10)
+    """
+    if tol is None:
+        return 1e-10
+    return min(1e-6, max(1e-10, 1e-3 * float(tol)))
+
+
 def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, extrapolate: bool = True,
-               delta: float | None = None, gtol: float = 1e-10, maxiter: int = 60,
+               delta: float | None = None, gtol: float | None = None, maxiter: int = 60,
                grooves: str = "auto") -> DropResult:
     """Equilibrium drop by energy minimisation on a triangulated surface.
 
@@ -92,8 +112,10 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         Smoothing width of stripe edges and groove-edge pinning lines [m]; default a
         tenth of the narrower stripe. On explicit rectangular grooves the width over which
         a ridge flank rises (and the Cassie stripe edges), default 0.4 min(ridge, gap).
-    gtol : float
-        Relative projected-gradient norm that counts as the discrete minimum [-].
+    gtol : float, optional
+        Relative projected-gradient norm that counts as the discrete minimum [-]. Default
+        on flat and striped substrates :func:`newton_gtol` of ``tol`` (1e-3 tol within
+        1e-10..1e-6), elsewhere 1e-10.
     maxiter : int
         Newton iterations per resolution.
     grooves : {"auto", "explicit", "effective"}
@@ -145,10 +167,14 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
     if rings is not None and (int(rings) != rings or rings < 4 or rings % 2):
         raise InputError("rings", rings, "an even integer >= 4")
     rings = None if rings is None else int(rings)
+    if gtol is not None:
+        gtol = float(in_range("gtol", gtol, 0, 1, lo_open=True, hi_open=True))
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0:
         r = solve_grooved(scene, tol, grooves, rings=rings, extrapolate=extrapolate,
-                          delta=delta, gtol=gtol, maxiter=int(maxiter))
+                          delta=delta, gtol=1e-10 if gtol is None else gtol,
+                          maxiter=int(maxiter))
     else:
+        gtol = newton_gtol(tol) if gtol is None else gtol
         r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
                           rings=rings, extrapolate=extrapolate)
     return r.replace(wall_time=time.perf_counter() - t0)
