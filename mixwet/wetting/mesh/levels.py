@@ -57,24 +57,31 @@ def first_rings(tol: float, rings: int | None, extrapolate: bool,
 
 def _interp_rings(uv_c, s_c, uv_f):
     """Interpolate move amplitudes from a coarse ring mesh to the parametric points uv_f:
-    periodic-linear in phi along each coarse ring, linear in the ring coordinate between."""
+    periodic-linear in phi along each coarse ring, linear in the ring coordinate between.
+
+    All rings go through one ``np.interp``: ring i's angles, sorted and padded by one
+    period on each side, sit at i * 8 pi + phi on a common increasing axis."""
     u_c = np.hypot(uv_c[:, 0], uv_c[:, 1])
     ph_c = np.arctan2(uv_c[:, 1], uv_c[:, 0])
-    rings = np.unique(np.round(u_c, 12))
+    rings, ring_c = np.unique(np.round(u_c, 12), return_inverse=True)
     u_f = np.hypot(uv_f[:, 0], uv_f[:, 1])
     ph_f = np.arctan2(uv_f[:, 1], uv_f[:, 0])
-    vals = np.empty((len(rings), len(uv_f)))
-    for i, u in enumerate(rings):  # one np.interp per coarse ring
-        sel = np.abs(u_c - u) < 1e-9
-        if sel.sum() == 1:
-            vals[i] = s_c[sel][0]
-        else:
-            o = np.argsort(ph_c[sel])
-            vals[i] = np.interp(ph_f, ph_c[sel][o], s_c[sel][o], period=2 * np.pi)
+    o = np.lexsort((ph_c, ring_c))
+    rc, pc, sc = ring_c[o], ph_c[o], s_c[o]
+    first = np.r_[True, rc[1:] != rc[:-1]]
+    last = np.r_[rc[1:] != rc[:-1], True]
+    two_pi, step = 2 * np.pi, 8 * np.pi
+    # per ring: its last point one period back, its points, its first point one period on
+    xs = np.concatenate([rc[last] * step + pc[last] - two_pi, rc * step + pc,
+                         rc[first] * step + pc[first] + two_pi])
+    ys = np.concatenate([sc[last], sc, sc[first]])
+    order = np.argsort(xs, kind="stable")
+    xs, ys = xs[order], ys[order]
     k = np.clip(np.searchsorted(rings, u_f) - 1, 0, len(rings) - 2)
     t = (u_f - rings[k]) / (rings[k + 1] - rings[k])
-    idx = np.arange(len(uv_f))
-    return (1 - t) * vals[k, idx] + t * vals[k + 1, idx]
+    lo = np.interp(k * step + ph_f, xs, ys)
+    hi = np.interp((k + 1) * step + ph_f, xs, ys)
+    return (1 - t) * lo + t * hi
 
 
 def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | None = None,
@@ -244,6 +251,22 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
     return out
 
 
+def _cheaper_refinement(n1: int, n_new: int) -> int:
+    """The next middle ring count: ``n_new`` (levels n_new/2, n_new, 2 n_new, all new), or
+    2 n1 where that is cheaper in vertices, since its levels n1 and 2 n1 are solved already
+    and only 4 n1 is new (at least as fine as n_new, which never exceeds 2 n1).
+
+    Examples
+    --------
+    >>> _cheaper_refinement(8, 10), _cheaper_refinement(8, 14)
+    (10, 16)
+    """
+    def vertices(n):
+        return 1 + 3 * n * (n + 1)
+    fresh = sum(vertices(n) for n in (n_new // 2, n_new, 2 * n_new))
+    return 2 * n1 if vertices(4 * n1) <= fresh else n_new
+
+
 @dataclass(frozen=True, eq=False)
 class Extrapolation:
     """Richardson extrapolation of the levels (:func:`.richardson.extrapolate_levels`).
@@ -304,8 +327,8 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         err = estimate(keys, best, err_vec)
         if err <= tol or fixed:
             break
-        n_new = next_rings(n1, err, tol, float(scene.contact_angle), problem.bond,
-                           problem.resolution_law)
+        n_new = _cheaper_refinement(n1, next_rings(n1, err, tol, float(scene.contact_angle),
+                                                   problem.bond, problem.resolution_law))
         if 2 * n_new > MAX_RINGS:
             raise ConvergenceError(f"mesh error estimate {err:.2g} above tol = {tol:g} at the "
                                    f"finest allowed resolution ({MAX_RINGS} rings)", len(ns),
