@@ -66,6 +66,7 @@ class DropProblem:
         Hnz[:, _K1, _K2] = self._C[..., 2]
         Hnz[:, _K2, _K1] = self._C[..., 2]
         self._Hnz = Hnz
+        self._triple = _dot(Dt[:, 0], self._C[:, 0])               # D_0 . (D_1 x D_2)
         self._pattern = {}       # KKT sparsity patterns of this topology (see _kkt_solve)
         self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
         self._rc = None          # triplet rows and columns of the Hessian
@@ -298,6 +299,51 @@ class DropProblem:
     def project_volume(self, s, maxit=30, gV=None):
         """Move along dV/ds until V = V0 to round-off; returns the new s.
 
+        With fixed move directions (no grooves) V(s + beta d) is a cubic in beta (each
+        triangle's volume is trilinear in its corners): its four coefficients cost one pass
+        over the triangles and its root is found by scalar Newton (:meth:`_project_cubic`).
+        On grooves, or if that root search fails, :meth:`_project_secant`.
+        """
+        if self.groove is None:
+            out = self._project_cubic(s, gV)
+            if out is not None:
+                return out
+        return self._project_secant(s, maxit, gV)
+
+    def _project_cubic(self, s, gV=None):
+        """Root of the cubic 6 V(beta) = c0 + c1 beta + c2 beta^2 + c3 beta^3 along
+        d = gV / |gV|^2 (gV at s, or the one passed in), or None if scalar Newton from
+        beta = 0 does not settle. Per triangle, with A_k the corners at s and
+        d_k = d_i D_i their moves, c0 = A_0 . (A_1 x A_2), c1 = sum_k d_k . (A_{k+1} x
+        A_{k+2}), c2 = sum_k A_k . (d_{k+1} x d_{k+2}), c3 = d_0 . (d_1 x d_2)."""
+        X = self.X0 + s[:, None] * self.D
+        XT = X[self.T]
+        cr = cross(XT[:, _K1], XT[:, _K2])
+        Dt = self._Dt
+        if gV is None:
+            gV = np.bincount(self._Tf, weights=_dot(Dt, cr).ravel(), minlength=self.N) / 6.0
+        d = gV / (gV @ gV)
+        dt = d[self.T]                                   # (M, 3) corner move amplitudes
+        c0 = np.einsum("mk,mk->", XT[:, 0], cr[:, 0])
+        c1 = np.einsum("mk,mkj,mkj->", dt, Dt, cr)
+        c2 = np.einsum("mk,mkj,mkj->", dt[:, _K1] * dt[:, _K2], XT, self._C)
+        c3 = (dt[:, 0] * dt[:, 1] * dt[:, 2]) @ self._triple
+        f0 = c0 - 6.0 * self.V0
+        tol = 6.0 * _VTOL * 1e-2 * self.V0     # the cubic's own round-off, far below _VTOL
+        b = 0.0
+        for _ in range(30):
+            f = f0 + b * (c1 + b * (c2 + b * c3))
+            if abs(f) <= tol:
+                return s + b * d
+            df = c1 + b * (2.0 * c2 + 3.0 * b * c3)
+            if not (np.isfinite(f) and np.isfinite(df)) or df == 0.0:
+                return None
+            b -= f / df
+        return None
+
+    def _project_secant(self, s, maxit=30, gV=None):
+        """:meth:`project_volume` by secant iterations on measured volumes.
+
         Secant iterations on beta in V(s + beta d) = V0 with d = gV / |gV|^2 (gV at s, or
         the one passed in): after a KKT step the volume is already right to first order,
         so one or two volume-only evaluations reach round-off.
@@ -436,19 +482,23 @@ _DENSE_N = 160
 
 
 class _DenseLU:
-    """Dense LU factors with the ``solve`` of scipy's SuperLU object."""
+    """Dense LU factors (LAPACK getrf, partial pivoting) with the ``solve`` of scipy's
+    SuperLU object. LAPACK is called directly: scipy.linalg.lu_factor / lu_solve compute the
+    same factors but their argument handling cost about as much as the factorisation itself
+    below a hundred unknowns."""
 
     def __init__(self, K):
-        from scipy.linalg import lu_factor
+        from scipy.linalg.lapack import dgetrf
 
-        self._lu = lu_factor(K, check_finite=False)
-        if not np.all(np.isfinite(self._lu[0])) or np.any(np.diag(self._lu[0]) == 0.0):
+        lu, self._piv, info = dgetrf(K, overwrite_a=1)
+        if info < 0 or not np.all(np.isfinite(lu)) or np.any(np.diag(lu) == 0.0):
             raise RuntimeError("Factor is exactly singular")
+        self._lu = lu
 
     def solve(self, b):
-        from scipy.linalg import lu_solve
+        from scipy.linalg.lapack import dgetrs
 
-        return lu_solve(self._lu, b, check_finite=False)
+        return dgetrs(self._lu, self._piv, b)[0]
 
 
 def _kkt_dense(H, g, shift):
