@@ -59,15 +59,17 @@ class DropProblem:
         self._Dline = D[line, :2]
         Dt = self._Dt
         self._C = cross(Dt[:, _K1], Dt[:, _K2])                    # (M, 3, 3)
-        dz = Dt[..., 2]
-        Hq = dz[:, :, None] * dz[:, None, :]
-        self._Hq = Hq + Hq * np.eye(3)[None]
-        Hnz = np.zeros((M, 3, 3))
-        Hnz[:, _K1, _K2] = self._C[..., 2]
-        Hnz[:, _K2, _K1] = self._C[..., 2]
-        self._Hnz = Hnz
+        if self.bond:
+            dz = Dt[..., 2]
+            Hq = dz[:, :, None] * dz[:, None, :]
+            self._Hq = Hq + Hq * np.eye(3)[None]
+            Hnz = np.zeros((M, 3, 3))
+            Hnz[:, _K1, _K2] = self._C[..., 2]
+            Hnz[:, _K2, _K1] = self._C[..., 2]
+            self._Hnz = Hnz
         self._triple = _dot(Dt[:, 0], self._C[:, 0])               # D_0 . (D_1 x D_2)
         self._pattern = {}       # KKT sparsity patterns of this topology (see _kkt_solve)
+        self._fused_at = None    # (s, A, Z or None, V, E_wall) of the last fused evaluation
         self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
         self._rc = None          # triplet rows and columns of the Hessian
 
@@ -115,7 +117,21 @@ class DropProblem:
         return V
 
     def parts(self, s):
-        """Dimensionless A_lv, A_sl (footprint), Z = int z dV, E_wall, V and E."""
+        """Dimensionless A_lv, A_sl (footprint), Z = int z dV, E_wall, V and E.
+
+        At the point of the last fused evaluation (a converged Newton iterate) its terms
+        are taken as they are (the same forms, summed in another order: round-off)."""
+        last = self._fused_at
+        if last is not None and np.array_equal(last[0], s):
+            X = self.X0 + s[:, None] * self.D
+            _, A, Z, V, Ew = last
+            if Z is None:
+                Z = float(total(GRAVITY, X, self.T))
+            P = X[self.line, :2]
+            Pj = np.concatenate((P[1:], P[:1]))
+            Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
+            return dict(A=float(A), Asl=Asl, Z=Z, Ew=Ew, V=float(V),
+                        E=float(A) + self.bond * Z + Ew)
         X = self.positions(s)
         co = self._corners(X)
         A = float(total(AREA, X, self.T, co))
@@ -172,7 +188,7 @@ class DropProblem:
         e = XT[:, _K1] - XT[:, _K2]                      # e_k = X_{k+1} - X_{k+2}
         JD = cross(Dt, e)                                # dn/ds_k = d_k x e_k
         gA = 0.5 * _dot(nh[:, None, :], JD)
-        E = 0.5 * nn.sum()
+        A = E = 0.5 * nn.sum()
         cr = cross(XT[:, _K1], XT[:, _K2])               # X_{k+1} x X_{k+2}
         V = _dot(a, cr[:, 0]).sum() / 6.0
         gV = _dot(Dt, cr) / 6.0
@@ -196,6 +212,7 @@ class DropProblem:
             gt = gt + bond * gZ
         P = X[self.line, :2]
         Ew, gw, _ = wall_terms(P, self.wall, False)
+        self._fused_at = (s.copy(), A, float(Z) if bond else None, V, Ew)
         E = E + Ew
         N = self.N
         gs = np.bincount(self._Tf, weights=gt.ravel(), minlength=N)
@@ -213,15 +230,14 @@ class DropProblem:
         M = len(XT)
         HA = (np.einsum("mak,mbk->mab", JD, JD) - gA[:, :, None] * gA[:, None, :] * 4.0) \
             / nn[:, None, None]
+        # corner pair (p, q) = (r + 1, r + 2) of C_r = d_p x d_q, all three r at once
+        t = np.einsum("mk,mrk->mr", nh, C)
+        HA[:, _K1, _K2] += t
+        HA[:, _K2, _K1] += t
         HV = np.zeros((M, 3, 3))
-        for r in range(3):        # pair (p, q) = (r + 1, r + 2): C_r = d_p x d_q
-            pp, qq = _K1[r], _K2[r]
-            t = _dot(nh, C[:, r])
-            HA[:, pp, qq] += t
-            HA[:, qq, pp] += t
-            t = _dot(XT[:, r], C[:, r]) / 6.0
-            HV[:, pp, qq] = t
-            HV[:, qq, pp] = t
+        t = np.einsum("mrk,mrk->mr", XT, C) / 6.0
+        HV[:, _K1, _K2] = t
+        HV[:, _K2, _K1] = t
         Hs = 0.5 * HA - p * HV
         if self.bond:
             q, nz, gnz, gq = grav
@@ -510,10 +526,11 @@ def _kkt_dense(H, g, shift):
         idx = np.arange(n)
         rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
         cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
-        lin = rows.astype(np.int64) * (n + 1) + cols
+        # column-major (LAPACK's order): the transpose of the reshaped sum is K, no copy
+        lin = cols.astype(np.int64) * (n + 1) + rows
         H.prob._pattern[key] = (H.rows, H.cols, lin)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
-    K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1)
+    K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1).T
     return _DenseLU(K)
 
 
