@@ -228,8 +228,11 @@ class DropProblem:
         """Hessian of E - p V from the intermediates of :meth:`_evaluate_fused`."""
         C = self._C
         M = len(XT)
-        HA = (np.einsum("mak,mbk->mab", JD, JD) - gA[:, :, None] * gA[:, None, :] * 4.0) \
-            / nn[:, None, None]
+        # J_a . J_b as three outer products (einsum "mak,mbk->mab" ran 3-4x slower)
+        J0, J1, J2 = JD[..., 0], JD[..., 1], JD[..., 2]
+        JJ = J0[:, :, None] * J0[:, None, :] + J1[:, :, None] * J1[:, None, :] \
+            + J2[:, :, None] * J2[:, None, :]
+        HA = (JJ - gA[:, :, None] * gA[:, None, :] * 4.0) / nn[:, None, None]
         # corner pair (p, q) = (r + 1, r + 2) of C_r = d_p x d_q, all three r at once
         t = np.einsum("mk,mrk->mr", nh, C)
         HA[:, _K1, _K2] += t
@@ -464,7 +467,7 @@ def _kkt_pattern(H):
         uniq, inv = np.unique(lin, return_inverse=True)
         indices = (uniq % (n + 1)).astype(np.int32)
         indptr = np.searchsorted(uniq // (n + 1), np.arange(n + 2)).astype(np.int32)
-        pat = (inv.ravel(), len(uniq), indices, indptr)
+        pat = _KKTPattern(inv.ravel(), len(uniq), indices, indptr)
         if len(_PATTERN) > 32:
             _PATTERN.clear()
         _PATTERN[key] = pat
@@ -485,11 +488,62 @@ def _kkt_solve(H, g, shift=0.0):
     from scipy.sparse import csc_matrix
     from scipy.sparse.linalg import splu
 
-    inv, nnz, indices, indptr = _kkt_pattern(H)
+    pat = _kkt_pattern(H)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
-    data = np.bincount(inv, weights=vals, minlength=nnz)
-    K = csc_matrix((data, indices, indptr), shape=(n + 1, n + 1))
-    return splu(K, **_SPLU_OPTS), n
+    if pat.order is not None:
+        # the column order of this pattern is known: factorise the matrix with its columns
+        # already in that order (same factors, without COLAMD's analysis)
+        data = np.bincount(pat.pinv, weights=vals, minlength=pat.nnz)
+        K = csc_matrix((data, pat.pindices, pat.pindptr), shape=(n + 1, n + 1))
+        return _Permuted(splu(K, permc_spec="NATURAL", relax=1, panel_size=1), pat.order), n
+    data = np.bincount(pat.inv, weights=vals, minlength=pat.nnz)
+    K = csc_matrix((data, pat.indices, pat.indptr), shape=(n + 1, n + 1))
+    lu = splu(K, **_SPLU_OPTS)
+    pat.learn_order(lu.perm_c)
+    return lu, n
+
+
+class _KKTPattern:
+    """CSC pattern of one KKT triplet layout: ``inv`` sums the triplet values into the
+    ``nnz`` entries of (``indices``, ``indptr``). After the first factorisation it also
+    holds that factorisation's final column order (COLAMD's ordering, post-ordered by
+    SuperLU; it depends on the pattern only) and the pattern with its columns permuted
+    so (``pinv``, ``pindices``, ``pindptr``): SuperLU with the natural ordering on that
+    matrix computes the same factors (measured: identical row pivots and bitwise equal
+    solutions at N = 331, 1261, 4921) without repeating the ordering, ~30 % of a
+    factorisation at N = 1261."""
+
+    __slots__ = ("inv", "nnz", "indices", "indptr", "order", "pinv", "pindices", "pindptr")
+
+    def __init__(self, inv, nnz, indices, indptr):
+        self.inv, self.nnz, self.indices, self.indptr = inv, nnz, indices, indptr
+        self.order = self.pinv = self.pindices = self.pindptr = None
+
+    def learn_order(self, perm_c):
+        """Store the column order of a factorisation whose ``perm_c`` is given (column j
+        of the permuted matrix is column order[j] of the original)."""
+        order = np.argsort(perm_c)
+        lengths = np.diff(self.indptr)[order]
+        pindptr = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+        # entries of the permuted matrix, in the original's entry numbering
+        src = np.repeat(self.indptr[order] - pindptr[:-1], lengths) + np.arange(self.nnz)
+        pos = np.empty(self.nnz, np.int64)
+        pos[src] = np.arange(self.nnz)
+        self.pinv, self.pindices, self.pindptr = pos[self.inv], self.indices[src], pindptr
+        self.order = order
+
+
+class _Permuted:
+    """``solve`` of the KKT matrix K from the factors of K[:, order]."""
+
+    def __init__(self, lu, order):
+        self._lu, self._order = lu, order
+
+    def solve(self, b):
+        y = self._lu.solve(b)
+        x = np.empty_like(y)
+        x[self._order] = y
+        return x
 
 
 # Below this many unknowns the KKT matrix is factorised dense (LAPACK getrf): measured
