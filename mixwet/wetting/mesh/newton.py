@@ -16,6 +16,8 @@ Convergence means the projected gradient |g_E - p g_V| has fallen to round-off l
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ...errors import ConvergenceError
@@ -180,16 +182,17 @@ class DropProblem:
         it against :meth:`_evaluate_kernels`, the definitions, at round-off level."""
         X = self.X0 + s[:, None] * self.D
         XT = X[self.T]                                   # (M, 3 corners, xyz)
-        a, b, c = XT[:, 0], XT[:, 1], XT[:, 2]
+        a = XT[:, 0]
         Dt = self._Dt
-        n = cross(b - a, c - a)
+        X1, X2 = XT[:, _K1], XT[:, _K2]                  # corners k + 1, k + 2
+        e = X1 - X2                                      # e_k = X_{k+1} - X_{k+2}
+        n = cross(e[:, 1], e[:, 2])                      # (c - a) x (a - b) = (b - a) x (c - a)
         nn = np.sqrt(_dot(n, n))
         nh = n / nn[:, None]
-        e = XT[:, _K1] - XT[:, _K2]                      # e_k = X_{k+1} - X_{k+2}
         JD = cross(Dt, e)                                # dn/ds_k = d_k x e_k
         gA = 0.5 * _dot(nh[:, None, :], JD)
         A = E = 0.5 * nn.sum()
-        cr = cross(XT[:, _K1], XT[:, _K2])               # X_{k+1} x X_{k+2}
+        cr = cross(X1, X2)                               # X_{k+1} x X_{k+2}
         V = _dot(a, cr[:, 0]).sum() / 6.0
         gV = _dot(Dt, cr) / 6.0
         gt = gA
@@ -200,7 +203,7 @@ class DropProblem:
             x = np.ascontiguousarray(XT[..., 0])
             z = np.ascontiguousarray(XT[..., 2])
             yn = np.ascontiguousarray(e[..., 1])         # y_{k+1} - y_{k+2}
-            xn = XT[:, _K2, 0] - XT[:, _K1, 0]           # x_{k+2} - x_{k+1}
+            xn = -e[..., 0]                              # x_{k+2} - x_{k+1}
             nz = _dot(x, yn)
             S = z.sum(1)
             q = 0.5 * (_dot(z, z) + S * S)
@@ -355,7 +358,7 @@ class DropProblem:
             if abs(f) <= tol:
                 return s + b * d
             df = c1 + b * (2.0 * c2 + 3.0 * b * c3)
-            if not (np.isfinite(f) and np.isfinite(df)) or df == 0.0:
+            if not (math.isfinite(f) and math.isfinite(df)) or df == 0.0:
                 return None
             b -= f / df
         return None
@@ -627,7 +630,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         E, g, V, gV, hess = ev   # at s: from before the loop, or the accepted trial point
         p_ls = (g @ gV) / (gV @ gV)
         r = g - p_ls * gV
-        res = np.linalg.norm(r) / max(np.linalg.norm(g), 1e-300)
+        res = math.sqrt(r @ r) / max(math.sqrt(g @ g), 1e-300)   # np.linalg.norm's own formula
         if history and chord_ok and res > 0.1 * history[-1]:
             chord_ok = False   # the chord step did not contract: refactorise from now on
         history.append(res)

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .geometry import cross
+
 __all__ = ["triangle_quality", "triangle_min_angle_deg", "equiangulate", "mesh_quality"]
 
 
@@ -25,12 +27,16 @@ def _lengths_and_normals(X, T):
     return la, lb, lc, np.cross(b - a, c - a)
 
 
-def _quality(la, lb, lc, area2):
-    # r_in = A / s, r_circ = la lb lc / (4 A)  ->  2 r_in / r_circ = 8 A^2 / (s la lb lc);
-    # a triangle with a zero-length edge counts as degenerate (0), not NaN
+def _quality_raw(la, lb, lc, area2):
+    # r_in = A / s, r_circ = la lb lc / (4 A)  ->  2 r_in / r_circ = 8 A^2 / (s la lb lc)
     s = 0.5 * (la + lb + lc)
+    return 2.0 * area2 ** 2 / (s * la * lb * lc)
+
+
+def _quality(la, lb, lc, area2):
+    # a triangle with a zero-length edge counts as degenerate (0), not NaN
     with np.errstate(divide="ignore", invalid="ignore"):
-        q = 2.0 * area2 ** 2 / (s * la * lb * lc)
+        q = _quality_raw(la, lb, lc, area2)
     return np.where(np.isfinite(q), q, 0.0)
 
 
@@ -75,15 +81,20 @@ def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray | None = None) -> d
     >>> q["inverted"], round(q["min_quality"], 12), round(q["min_angle_deg"], 9)
     (0, 1.0, 60.0)
     """
-    la, lb, lc, n = _lengths_and_normals(X, T)
+    XT = X[T]
+    e = XT[:, [1, 2, 0]] - XT[:, [2, 0, 1]]          # edges opposite a, b, c: b - c, c - a, a - b
+    L = np.sqrt(np.einsum("mki,mki->mk", e, e))     # la, lb, lc
+    la, lb, lc = L[:, 0], L[:, 1], L[:, 2]
+    n = cross(e[:, 1], e[:, 2])                      # (c - a) x (a - b) = (b - a) x (c - a)
     inverted = 0
     if D is not None:
         inverted = int(np.sum(np.einsum("mk,mk->m", n, D[T].sum(1)) <= 0))
-    q = _quality(la, lb, lc, np.linalg.norm(n, axis=1))
     # smallest angle: opposite the shortest edge (law of cosines on the sorted lengths)
-    e = np.sort(np.stack([la, lb, lc], 1), 1)
+    Ls = np.sort(L, 1)
     with np.errstate(divide="ignore", invalid="ignore"):
-        cmin = (e[:, 1] ** 2 + e[:, 2] ** 2 - e[:, 0] ** 2) / (2.0 * e[:, 1] * e[:, 2])
+        q = _quality_raw(la, lb, lc, np.sqrt(np.einsum("mk,mk->m", n, n)))
+        cmin = (Ls[:, 1] ** 2 + Ls[:, 2] ** 2 - Ls[:, 0] ** 2) / (2.0 * Ls[:, 1] * Ls[:, 2])
+    q = np.where(np.isfinite(q), q, 0.0)
     cmin = np.where(np.isfinite(cmin), cmin, 1.0)
     amin = float(np.degrees(np.arccos(np.clip(cmin, -1.0, 1.0))).min())
     return {"inverted": inverted, "min_quality": float(q.min()), "mean_quality": float(q.mean()),

@@ -119,7 +119,7 @@ def wall_terms(P: np.ndarray, field: WallField, hessian: bool = True):
     if w0 is not None:
         # W linear: the edge mean of W is W at the midpoint, a = b = w0 / 2, w' = 0
         Wq = (0.5 * w0) * (P[:, 1] + Pj[:, 1])
-        a = b = np.full(m, 0.5 * w0)
+        a = b = 0.5 * w0
     else:
         yq = P[:, 1:2] + _GT[None] * (Pj[:, 1:2] - P[:, 1:2])       # (m, q)
         Wq = field.W(yq) @ _GW
