@@ -27,7 +27,7 @@ import numpy as np
 from ..._validate import in_range
 
 __all__ = ["RingMesh", "ProfileTable", "profile_table", "cap_table", "ring_counts",
-           "build_from_profile", "cap_profile", "cap_radius", "stitch"]
+           "build_from_profile", "cap_profile", "cap_radius", "stitch", "stitch_rings"]
 
 
 @dataclass(frozen=True)
@@ -106,6 +106,55 @@ def stitch(i0: int, m0: int, i1: int, m1: int) -> np.ndarray:
     b1 = i1 + (ib + 1) % m1
     third = np.where(tag == 1, b1, a1)
     return np.stack([a0, b0, third], 1)
+
+
+def stitch_rings(m) -> np.ndarray:
+    """Triangles of all rings at once: ``stitch(start[k], m[k], start[k + 1], m[k + 1])``
+    for k = 0 .. n - 1, concatenated (the same array, in one lexsort instead of one per
+    ring), for ring vertex counts ``m`` (m[0] = 1, the apex; m[k] >= 2 beyond).
+
+    Examples
+    --------
+    >>> m = [1, 6, 12, 18]
+    >>> s = np.concatenate([[0], np.cumsum(m)])
+    >>> ref = np.concatenate([stitch(s[k], m[k], s[k + 1], m[k + 1]) for k in range(3)])
+    >>> bool(np.array_equal(stitch_rings(m), ref))
+    True
+    """
+    m = np.asarray(m, dtype=np.int64)
+    n = len(m) - 1
+    start = np.concatenate([[0], np.cumsum(m)])
+    if n >= 1 and (m[0] != 1 or np.any(m[1:] < 2)):
+        return np.concatenate([stitch(start[k], m[k], start[k + 1], m[k + 1]) for k in range(n)])
+    fan = stitch(0, 1, 1, int(m[1])) if n >= 1 else np.zeros((0, 3), np.int64)
+    if n < 2:
+        return fan
+    # ring pairs k = 1 .. n - 1 (A = ring k, B = ring k + 1): the events of every pair,
+    # sorted by pair, then angle, then B first (stitch's tie rule)
+    mA, mB = m[1:n], m[2:n + 1]
+    pairA = np.repeat(np.arange(n - 1), mA)
+    pairB = np.repeat(np.arange(n - 1), mB)
+    offA = np.concatenate([[0], np.cumsum(mA)[:-1]])
+    offB = np.concatenate([[0], np.cumsum(mB)[:-1]])
+    angA = (np.arange(len(pairA)) - offA[pairA] + 1) / mA[pairA]
+    angB = (np.arange(len(pairB)) - offB[pairB] + 1) / mB[pairB]
+    pair = np.concatenate([pairA, pairB])
+    ang = np.concatenate([angA, angB])
+    tag = np.concatenate([np.zeros(len(pairA), np.int64), np.ones(len(pairB), np.int64)])
+    order = np.lexsort((1 - tag, ang, pair))
+    tag, pair = tag[order], pair[order]
+    # per pair, the A and B indices before each event (exclusive running counts)
+    first = np.concatenate([[0], np.cumsum(mA + mB)[:-1]])
+    cA = np.cumsum(tag == 0)
+    cB = np.cumsum(tag == 1)
+    ia = cA - (tag == 0) - (cA - (tag == 0))[first][pair]
+    ib = cB - (tag == 1) - (cB - (tag == 1))[first][pair]
+    m0, m1 = mA[pair], mB[pair]
+    i0, i1 = start[1:n][pair], start[2:n + 1][pair]
+    a1 = i0 + (ia + 1) % m0
+    b1 = i1 + (ib + 1) % m1
+    third = np.where(tag == 1, b1, a1)
+    return np.concatenate([fan, np.stack([i0 + ia % m0, i1 + ib % m1, third], 1)])
 
 
 def cap_profile(theta_deg: float, volume: float = 1.0, npts: int = 4001):
@@ -202,7 +251,7 @@ def _ring_topology(m: tuple) -> tuple:
     start = np.concatenate([[0], np.cumsum(m)])
     ring = np.repeat(np.arange(n + 1), m)
     j = np.arange(start[-1]) - start[ring]
-    T = np.concatenate([stitch(start[k], m[k], start[k + 1], m[k + 1]) for k in range(n)])
+    T = stitch_rings(m)
     for a in (start, ring, j, T):
         a.flags.writeable = False
     return start, ring, j, T

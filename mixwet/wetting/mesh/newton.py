@@ -467,10 +467,21 @@ def _kkt_pattern(H):
         rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
         cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
         lin = cols.astype(np.int64) * (n + 1) + rows
-        uniq, inv = np.unique(lin, return_inverse=True)
-        indices = (uniq % (n + 1)).astype(np.int32)
-        indptr = np.searchsorted(uniq // (n + 1), np.arange(n + 2)).astype(np.int32)
-        pat = _KKTPattern(inv.ravel(), len(uniq), indices, indptr)
+        # np.unique(lin, return_inverse=True) by a stable sort (timsort runs on the
+        # triangle-ordered layout: 1.5-1.8x faster at 26k-102k triplets, same arrays)
+        order = np.argsort(lin, kind="stable")
+        srt = lin[order]
+        new = np.empty(len(srt), bool)
+        new[:1] = True
+        np.not_equal(srt[1:], srt[:-1], out=new[1:])
+        uniq = srt[new]
+        inv = np.empty(len(lin), np.int64)
+        inv[order] = np.cumsum(new) - 1
+        colu, rowu = np.divmod(uniq, n + 1)
+        indices = rowu.astype(np.int32)
+        indptr = np.zeros(n + 2, np.int32)
+        np.cumsum(np.bincount(colu, minlength=n + 1), out=indptr[1:])
+        pat = _KKTPattern(inv, len(uniq), indices, indptr)
         if len(_PATTERN) > 32:
             _PATTERN.clear()
         _PATTERN[key] = pat
