@@ -81,12 +81,13 @@ def _fourier(phi, K):
 _ROWS: dict = {}
 
 
-def _fourier_row(ang, K):
-    """The Fourier basis row at one angle (a handful of fixed angles: cached)."""
-    row = _ROWS.get((ang, K))
-    if row is None:
-        row = _ROWS[(ang, K)] = _fourier(np.array([ang]), K)[0]
-    return row
+def _axis_rows(K):
+    """The Fourier basis rows at the four axis directions phi = 0, pi, pi/2, 3 pi/2
+    (cached per K)."""
+    rows = _ROWS.get(K)
+    if rows is None:
+        rows = _ROWS[K] = _fourier(np.array([0.0, np.pi, 0.5 * np.pi, 1.5 * np.pi]), K)
+    return rows
 
 
 def _extent(P, axis, c):
@@ -123,19 +124,19 @@ def footprint_and_angles(X, T, line, ring, n, K=5, local=False):
     phi = np.arctan2(d[:, 1], d[:, 0])
     K = min(K, (len(line) - 1) // 2)
     c = _lsq(_fourier(phi, K), np.hypot(d[:, 0], d[:, 1]))
-    at = lambda ang, coef, KK: float(_fourier_row(ang, KK) @ coef)  # noqa: E731
     if local:
         dpar, dper = _extent(P, 0, centre[1]), _extent(P, 1, centre[0])
     else:
-        dpar = at(0.0, c, K) + at(np.pi, c, K)
-        dper = at(0.5 * np.pi, c, K) + at(1.5 * np.pi, c, K)
+        v = _axis_rows(K) @ c          # r at phi = 0, pi, pi/2, 3 pi/2
+        dpar, dper = float(v[0] + v[1]), float(v[2] + v[3])
     # triangle bands between rings n-2 .. n
     rt = ring[T]
     band = rt.min(1) >= n - 2
     Tb = T[band]
     a, b, cc = X[Tb[:, 0]], X[Tb[:, 1]], X[Tb[:, 2]]
     nrm = cross(b - a, cc - a)
-    th = np.degrees(np.arccos(np.clip(nrm[:, 2] / np.linalg.norm(nrm, axis=1), -1, 1)))
+    th = np.degrees(np.arccos(np.clip(nrm[:, 2] / np.sqrt(np.einsum("mk,mk->m", nrm, nrm)),
+                                      -1, 1)))
     cen = (a + b + cc) / 3.0
     ph = np.arctan2(cen[:, 1] - centre[1], cen[:, 0] - centre[0])
     dist = n - rt[band].mean(1)
@@ -151,6 +152,6 @@ def footprint_and_angles(X, T, line, ring, n, K=5, local=False):
     F = _fourier(ph, Kt)
     G = _fourier(ph, 2) * dist[:, None]
     coef = _lsq(np.concatenate([F, G], 1), th)[: F.shape[1]]
-    tpar = 0.5 * (at(0.0, coef, Kt) + at(np.pi, coef, Kt))
-    tper = 0.5 * (at(0.5 * np.pi, coef, Kt) + at(1.5 * np.pi, coef, Kt))
+    v = _axis_rows(Kt) @ coef
+    tpar, tper = 0.5 * float(v[0] + v[1]), 0.5 * float(v[2] + v[3])
     return dpar, dper, tpar, tper, centre
