@@ -103,15 +103,24 @@ def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray | None = None) -> d
 
 
 def _angles(X, T):
-    """(M, 3) interior angles [rad] at the three corners."""
+    """(M, 3) interior angles [rad] at the three corners: atan2(|u x v|, u . v) with u, v
+    the edges from the corner to the next two (all corners at once)."""
     P = X[T]
-    out = np.empty(T.shape)
-    for k in range(3):
-        u = P[:, (k + 1) % 3] - P[:, k]
-        v = P[:, (k + 2) % 3] - P[:, k]
-        cr = np.linalg.norm(np.cross(u, v), axis=1)
-        out[:, k] = np.arctan2(cr, np.einsum("mk,mk->m", u, v))
-    return out
+    u = P[:, [1, 2, 0]] - P
+    v = P[:, [2, 0, 1]] - P
+    cr = cross(u, v)
+    return np.arctan2(np.sqrt(np.add.reduce(cr * cr, axis=-1)), np.einsum("mkj,mkj->mk", u, v))
+
+
+def _min_angle(X, T):
+    """(M,) smallest interior angle [rad] of every triangle. With e_k the edge opposite
+    corner k, the angle at k is atan2(2A, -e_{k+1} . e_{k+2}) (2A = |e_1 x e_2|, the same
+    at every corner), smallest where the dot product is largest: one atan2 per triangle."""
+    P = X[T]
+    e = P[:, [1, 2, 0]] - P[:, [2, 0, 1]]
+    dots = -np.einsum("mkj,mkj->mk", e[:, [1, 2, 0]], e[:, [2, 0, 1]])
+    cr = cross(e[:, 1], e[:, 2])
+    return np.arctan2(np.sqrt(np.add.reduce(cr * cr, axis=-1)), dots.max(1))
 
 
 def triangle_min_angle_deg(X: np.ndarray, T: np.ndarray) -> np.ndarray:
@@ -121,7 +130,7 @@ def triangle_min_angle_deg(X: np.ndarray, T: np.ndarray) -> np.ndarray:
 
 def _normals(X, T):
     a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
-    return np.cross(b - a, c - a)
+    return cross(b - a, c - a)
 
 
 def _has_key(skey, x):
@@ -188,11 +197,11 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         t1, t2 = t[e], t[f]
         # the pair's triangles are rows of T up to rotation, and an angle does not depend on
         # where the corner list starts: each triangle's min angle once, not once per edge
-        amin = _angles(X, T).min(1)
+        amin = _min_angle(X, T)
         old = np.minimum(amin[t1], amin[t2])
         n1 = np.stack([a, d, c], 1)
         n2 = np.stack([d, b, c], 1)
-        new = np.minimum(_angles(X, n1).min(1), _angles(X, n2).min(1))
+        new = np.minimum(_min_angle(X, n1), _min_angle(X, n2))
         # orientation kept: the new normals agree with the old pair's summed normal
         ref = _normals(X, np.stack([a, b, c], 1)) + _normals(X, np.stack([b, a, d], 1))
         ok = ((np.einsum("mk,mk->m", _normals(X, n1), ref) > 0)
