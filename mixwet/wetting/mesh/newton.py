@@ -22,7 +22,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 from .geometry import AREA, GRAVITY, VOLUME, _dot, axis_gradient, cross, in_moves, total
-from .wall import WallField, wall_terms
+from .wall import WallField, wall_energy, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
 
@@ -140,7 +140,7 @@ class DropProblem:
         Z = float(total(GRAVITY, X, self.T, co))
         V = float(total(VOLUME, X, self.T, co))
         P = X[self.line, :2]
-        Ew = wall_terms(P, self.wall, hessian=False)[0]
+        Ew = wall_energy(P, self.wall)
         Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0)
         Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
         if self.groove is not None:
@@ -157,7 +157,7 @@ class DropProblem:
             E += self.bond * total(GRAVITY, X, self.T, co)
             if self.groove is not None:
                 E += self.bond * self._line_integral(X, self.groove.gravity)[0]
-        return E + wall_terms(X[self.line, :2], self.wall, hessian=False)[0]
+        return E + wall_energy(X[self.line, :2], self.wall)
 
     def evaluate(self, s, p=0.0, hessian=True):
         """E, dE/ds, V, dV/ds and (optionally) the sparse Hessian of E - p V in s."""

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["WallField", "uniform_wall", "striped_wall", "wall_terms"]
+__all__ = ["WallField", "uniform_wall", "striped_wall", "wall_terms", "wall_energy"]
 
 _GT, _GW = np.polynomial.legendre.leggauss(6)
 _GT = 0.5 * (_GT + 1.0)
@@ -100,6 +100,34 @@ def striped_wall(w_base: float, w_stripe: float, period: float, width: float, of
     return WallField(W, w, dw, f"stripes w={w_base:g}/{w_stripe:g}")
 
 
+def _edge_means(P, field):
+    """Per edge i -> i + 1 of the closed polygon P: the next vertices Pj, dx = x_j - x_i and
+    the edge mean Wq of W (closed form on a homogeneous wall, else Gauss-Legendre at the
+    points yq, also returned; None on a homogeneous wall)."""
+    Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0), without its overhead
+    dx = Pj[:, 0] - P[:, 0]
+    w0 = field.uniform
+    if w0 is not None:
+        # W linear: the edge mean of W is W at the midpoint
+        return Pj, dx, (0.5 * w0) * (P[:, 1] + Pj[:, 1]), None
+    yq = P[:, 1:2] + _GT[None] * (Pj[:, 1:2] - P[:, 1:2])       # (m, q)
+    return Pj, dx, field.W(yq) @ _GW, yq
+
+
+def wall_energy(P: np.ndarray, field: WallField) -> float:
+    """Wall energy alone of the closed polygon ``P`` (the first output of
+    :func:`wall_terms`, the same sum; for line searches and measurements).
+
+    Examples
+    --------
+    >>> sq = np.array([[0., 0], [2, 0], [2, 1], [0, 1]])
+    >>> float(wall_energy(sq, uniform_wall(3.0)))   # 3 * area
+    6.0
+    """
+    _, dx, Wq, _ = _edge_means(P, field)
+    return -(dx * Wq).sum()
+
+
 def wall_terms(P: np.ndarray, field: WallField, hessian: bool = True):
     """Wall energy of the closed polygon ``P`` ((m, 2) x, y, counter-clockwise).
 
@@ -112,17 +140,12 @@ def wall_terms(P: np.ndarray, field: WallField, hessian: bool = True):
     >>> float(wall_terms(sq, uniform_wall(3.0))[0])   # 3 * area
     6.0
     """
-    Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0), without its overhead
-    dx = Pj[:, 0] - P[:, 0]
+    Pj, dx, Wq, yq = _edge_means(P, field)
     m = len(P)
     w0 = field.uniform
     if w0 is not None:
-        # W linear: the edge mean of W is W at the midpoint, a = b = w0 / 2, w' = 0
-        Wq = (0.5 * w0) * (P[:, 1] + Pj[:, 1])
-        a = b = 0.5 * w0
+        a = b = 0.5 * w0             # W linear: a = b = w0 / 2, w' = 0
     else:
-        yq = P[:, 1:2] + _GT[None] * (Pj[:, 1:2] - P[:, 1:2])       # (m, q)
-        Wq = field.W(yq) @ _GW
         wq = field.w(yq)
         a = wq @ (_GW * (1 - _GT))
         b = wq @ (_GW * _GT)
