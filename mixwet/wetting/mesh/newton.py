@@ -70,6 +70,10 @@ class DropProblem:
             Hnz[:, _K2, _K1] = self._C[..., 2]
             self._Hnz = Hnz
         self._triple = _dot(Dt[:, 0], self._C[:, 0])               # D_0 . (D_1 x D_2)
+        # per-corner contiguous copies for the volume projection's cubic
+        self._Tk = tuple(np.ascontiguousarray(T[:, k]) for k in range(3))
+        self._Dk = tuple(np.ascontiguousarray(Dt[:, k]) for k in range(3))
+        self._Ck = tuple(np.ascontiguousarray(self._C[:, k]) for k in range(3))
         self._pattern = {}       # KKT sparsity patterns of this topology (see _kkt_solve)
         self._fused_at = None    # (s, A, Z or None, V, E_wall) of the last fused evaluation
         self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
@@ -336,20 +340,26 @@ class DropProblem:
         """Root of the cubic 6 V(beta) = c0 + c1 beta + c2 beta^2 + c3 beta^3 along
         d = gV / |gV|^2 (gV at s, or the one passed in), or None if scalar Newton from
         beta = 0 does not settle. Per triangle, with A_k the corners at s and
-        d_k = d_i D_i their moves, c0 = A_0 . (A_1 x A_2), c1 = sum_k d_k . (A_{k+1} x
-        A_{k+2}), c2 = sum_k A_k . (d_{k+1} x d_{k+2}), c3 = d_0 . (d_1 x d_2)."""
+        d_k D_k their moves (C_k = D_{k+1} x D_{k+2}), c0 = A_0 . (A_1 x A_2),
+        c1 = sum_k d_k D_k . (A_{k+1} x A_{k+2}), c2 = sum_k d_{k+1} d_{k+2} A_k . C_k,
+        c3 = d_0 d_1 d_2 D_0 . C_0. Corner by corner ((M, 3) arrays): the three corner
+        cross products cost what one volume evaluation's gathers and cross product do."""
         X = self.X0 + s[:, None] * self.D
-        XT = X[self.T]
-        cr = cross(XT[:, _K1], XT[:, _K2])
-        Dt = self._Dt
+        T0, T1, T2 = self._Tk
+        A0, A1, A2 = X[T0], X[T1], X[T2]
+        c12, c20, c01 = cross(A1, A2), cross(A2, A0), cross(A0, A1)
+        D0, D1, D2 = self._Dk
         if gV is None:
-            gV = np.bincount(self._Tf, weights=_dot(Dt, cr).ravel(), minlength=self.N) / 6.0
+            gV = (np.bincount(T0, weights=_dot(D0, c12), minlength=self.N)
+                  + np.bincount(T1, weights=_dot(D1, c20), minlength=self.N)
+                  + np.bincount(T2, weights=_dot(D2, c01), minlength=self.N)) / 6.0
         d = gV / (gV @ gV)
-        dt = d[self.T]                                   # (M, 3) corner move amplitudes
-        c0 = np.einsum("mk,mk->", XT[:, 0], cr[:, 0])
-        c1 = np.einsum("mk,mkj,mkj->", dt, Dt, cr)
-        c2 = np.einsum("mk,mkj,mkj->", dt[:, _K1] * dt[:, _K2], XT, self._C)
-        c3 = (dt[:, 0] * dt[:, 1] * dt[:, 2]) @ self._triple
+        d0, d1, d2 = d[T0], d[T1], d[T2]
+        C0, C1, C2 = self._Ck
+        c0 = np.einsum("mk,mk->", A0, c12)
+        c1 = d0 @ _dot(D0, c12) + d1 @ _dot(D1, c20) + d2 @ _dot(D2, c01)
+        c2 = (d1 * d2) @ _dot(A0, C0) + (d2 * d0) @ _dot(A1, C1) + (d0 * d1) @ _dot(A2, C2)
+        c3 = (d0 * d1 * d2) @ self._triple
         f0 = c0 - 6.0 * self.V0
         tol = 6.0 * _VTOL * 1e-2 * self.V0     # the cubic's own round-off, far below _VTOL
         b = 0.0
