@@ -30,6 +30,22 @@ __all__ = ["DropProblem", "minimise"]
 # bar is 1e-10)
 _VTOL = 1e-14
 
+# Above this length vector dot products are summed by einsum instead of BLAS: OpenBLAS
+# threads its ddot from ~2e4 entries, which cost 4-8 ms per product on the busy 2-core
+# machine (einsum: 0.02-0.08 ms) and makes the rounding depend on the thread count.
+_BLAS_DOT_MAX = 8192
+
+
+def _vdot(a, b):
+    """a . b of two 1-D arrays (BLAS below _BLAS_DOT_MAX entries, else einsum)."""
+    return a @ b if len(a) < _BLAS_DOT_MAX else np.einsum("i,i->", a, b)
+
+
+def _norm(a):
+    """|a| as np.linalg.norm computes it (sqrt(a . a)), with the dot of :func:`_vdot`."""
+    return math.sqrt(_vdot(a, a))
+
+
 _K1 = np.array([1, 2, 0])   # corner k -> k + 1 (mod 3)
 _K2 = np.array([2, 0, 1])   # corner k -> k + 2 (mod 3)
 
@@ -353,13 +369,18 @@ class DropProblem:
             gV = (np.bincount(T0, weights=_dot(D0, c12), minlength=self.N)
                   + np.bincount(T1, weights=_dot(D1, c20), minlength=self.N)
                   + np.bincount(T2, weights=_dot(D2, c01), minlength=self.N)) / 6.0
-        d = gV / (gV @ gV)
+        d = gV / _vdot(gV, gV)
         d0, d1, d2 = d[T0], d[T1], d[T2]
         C0, C1, C2 = self._Ck
-        c0 = np.einsum("mk,mk->", A0, c12)
-        c1 = d0 @ _dot(D0, c12) + d1 @ _dot(D1, c20) + d2 @ _dot(D2, c01)
-        c2 = (d1 * d2) @ _dot(A0, C0) + (d2 * d0) @ _dot(A1, C1) + (d0 * d1) @ _dot(A2, C2)
-        c3 = (d0 * d1 * d2) @ self._triple
+        # sums by einsum, not BLAS dot: OpenBLAS threads its ddot above ~10^4 entries, and
+        # on a busy machine the thread hand-off cost ~14 ms per product (measured, M = 60k)
+        ein = np.einsum
+        c0 = ein("mk,mk->", A0, c12)
+        c1 = ein("m,mk,mk->", d0, D0, c12) + ein("m,mk,mk->", d1, D1, c20) \
+            + ein("m,mk,mk->", d2, D2, c01)
+        c2 = ein("m,mk,mk->", d1 * d2, A0, C0) + ein("m,mk,mk->", d2 * d0, A1, C1) \
+            + ein("m,mk,mk->", d0 * d1, A2, C2)
+        c3 = ein("m,m->", d0 * d1 * d2, self._triple)
         f0 = c0 - 6.0 * self.V0
         tol = 6.0 * _VTOL * 1e-2 * self.V0     # the cubic's own round-off, far below _VTOL
         b = 0.0
@@ -387,7 +408,7 @@ class DropProblem:
         s = s.copy()
         if gV is None:
             _, gV = self.volume(s, grad=True)
-        d = gV / (gV @ gV)
+        d = gV / _vdot(gV, gV)
         V = self.volume_only(s)
         b0, V0b = 0.0, V
         b1 = self.V0 - V           # first guess: dV/dbeta = 1 at beta = 0
@@ -409,7 +430,7 @@ class DropProblem:
             V, g = self.volume(s, grad=True)
             if abs(V - self.V0) <= vtol:
                 return s
-            s = s + (self.V0 - V) / (g @ g) * g
+            s = s + (self.V0 - V) / _vdot(g, g) * g
         V = self.volume_only(s)
         if not abs(V - self.V0) <= 1e-12 * self.V0:
             raise ConvergenceError("volume projection failed", maxit, abs(V - self.V0) / self.V0,
@@ -637,7 +658,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
                                dict(state or {}, **e.state)) from None
     ev = prob.evaluate_lazy(s)      # reused by the first iteration (same s)
     E, g, V, gV, _ = ev
-    p = (g @ gV) / (gV @ gV)
+    p = _vdot(g, gV) / _vdot(gV, gV)
     history = []
     fallbacks = 0
     nfact = 0
@@ -649,9 +670,9 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         # extra iteration of the chord's linear convergence
         chord = chord_ok and lu is not None and history and history[-1] < 1e-3 and big
         E, g, V, gV, hess = ev   # at s: from before the loop, or the accepted trial point
-        p_ls = (g @ gV) / (gV @ gV)
+        p_ls = _vdot(g, gV) / _vdot(gV, gV)
         r = g - p_ls * gV
-        res = math.sqrt(r @ r) / max(math.sqrt(g @ g), 1e-300)   # np.linalg.norm's own formula
+        res = _norm(r) / max(_norm(g), 1e-300)
         if history and chord_ok and res > 0.1 * history[-1]:
             chord_ok = False   # the chord step did not contract: refactorise from now on
         history.append(res)
@@ -665,7 +686,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         step = None
         if chord:
             sol = lu.solve(rhs)
-            if np.all(np.isfinite(sol)) and r @ sol[:-1] < 0:
+            if np.all(np.isfinite(sol)) and _vdot(r, sol[:-1]) < 0:
                 step = (sol[:-1], p - sol[-1])
             else:
                 chord_ok = False
@@ -686,7 +707,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
                 # mostly along that mode and r @ ds has a random sign at ~1e-14 |E|
                 # (measured: rejecting it stalled Newton at residual 1e-9, taking it
                 # reached 6e-15 in two steps)
-                if r @ ds < 1e-13 * abs(E) or np.linalg.norm(ds) < 1e-14 * (1 + np.linalg.norm(s)):
+                if _vdot(r, ds) < 1e-13 * abs(E) or _norm(ds) < 1e-14 * (1 + _norm(s)):
                     step = (ds, p_new)
                     chord_ok = shift == 0.0
                     break
@@ -702,7 +723,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         # the shortened ones with the energy alone)
         alpha = 1.0
         accepted = False
-        slope = r @ ds
+        slope = _vdot(r, ds)
         ev_t = None
         for _ in range(30):
             try:
