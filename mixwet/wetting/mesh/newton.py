@@ -6,10 +6,13 @@ Unknowns: one scalar s_i per vertex, X = X0 + s D (fixed unit directions D, see
     E(s) = A_lv + c * int z dV + E_wall,     subject to  V(s) = V0,
 
 with c = rho g V^(2/3) / gamma_lv (the Bond number). Newton steps solve the bordered KKT
-system [[H_E - p H_V, gV], [gV^T, 0]] (scipy.sparse LU; once the residual is below 1e-3
-the last factorisation is reused for chord steps while they contract by 10x or more); every trial point is projected
-back to the exact volume; a backtracking line search on E (on the volume manifold) guards
-the step, with a Levenberg shift and a projected-gradient step as fallbacks.
+system [[H_E - p H_V, gV], [gV^T, 0]] (dense LAPACK LU below 160 unknowns, else scipy's
+SuperLU, whose column order is computed once per sparsity pattern and reused; once the
+residual is below 1e-3 the last factorisation is reused for chord steps while they contract
+by 10x or more); every trial point is projected back to the exact volume (the root of the
+cubic V(s + beta d), or secant steps on grooves); a backtracking line search on E (on the
+volume manifold) guards the step, with a Levenberg shift and a projected-gradient step as
+fallbacks.
 Convergence means the projected gradient |g_E - p g_V| has fallen to round-off level
 (``gtol`` relative to |g_E|), i.e. the discretisation's own minimum.
 """
