@@ -6,27 +6,48 @@ Unknowns: one scalar s_i per vertex, X = X0 + s D (fixed unit directions D, see
     E(s) = A_lv + c * int z dV + E_wall,     subject to  V(s) = V0,
 
 with c = rho g V^(2/3) / gamma_lv (the Bond number). Newton steps solve the bordered KKT
-system [[H_E - p H_V, gV], [gV^T, 0]] (scipy.sparse LU; once the residual is below 1e-3
-the last factorisation is reused for chord steps while they contract by 10x or more); every trial point is projected
-back to the exact volume; a backtracking line search on E (on the volume manifold) guards
-the step, with a Levenberg shift and a projected-gradient step as fallbacks.
+system [[H_E - p H_V, gV], [gV^T, 0]] (dense LAPACK LU below 160 unknowns, else scipy's
+SuperLU, whose column order is computed once per sparsity pattern and reused; once the
+residual is below 1e-3 the last factorisation is reused for chord steps while they contract
+by 10x or more); every trial point is projected back to the exact volume (the root of the
+cubic V(s + beta d), or secant steps on grooves); a backtracking line search on E (on the
+volume manifold) guards the step, with a Levenberg shift and a projected-gradient step as
+fallbacks.
 Convergence means the projected gradient |g_E - p g_V| has fallen to round-off level
 (``gtol`` relative to |g_E|), i.e. the discretisation's own minimum.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ...errors import ConvergenceError
 from .geometry import AREA, GRAVITY, VOLUME, _dot, axis_gradient, cross, in_moves, total
-from .wall import WallField, wall_terms
+from .wall import WallField, wall_energy, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
 
 # relative volume error that counts as exact (round-off of the triangle sum; the issue's
 # bar is 1e-10)
 _VTOL = 1e-14
+
+# Above this length vector dot products are summed by einsum instead of BLAS: OpenBLAS
+# threads its ddot from ~2e4 entries, which cost 4-8 ms per product on the busy 2-core
+# machine (einsum: 0.02-0.08 ms) and makes the rounding depend on the thread count.
+_BLAS_DOT_MAX = 8192
+
+
+def _vdot(a, b):
+    """a . b of two 1-D arrays (BLAS below _BLAS_DOT_MAX entries, else einsum)."""
+    return a @ b if len(a) < _BLAS_DOT_MAX else np.einsum("i,i->", a, b)
+
+
+def _norm(a):
+    """|a| as np.linalg.norm computes it (sqrt(a . a)), with the dot of :func:`_vdot`."""
+    return math.sqrt(_vdot(a, a))
+
 
 _K1 = np.array([1, 2, 0])   # corner k -> k + 1 (mod 3)
 _K2 = np.array([2, 0, 1])   # corner k -> k + 2 (mod 3)
@@ -59,14 +80,21 @@ class DropProblem:
         self._Dline = D[line, :2]
         Dt = self._Dt
         self._C = cross(Dt[:, _K1], Dt[:, _K2])                    # (M, 3, 3)
-        dz = Dt[..., 2]
-        Hq = dz[:, :, None] * dz[:, None, :]
-        self._Hq = Hq + Hq * np.eye(3)[None]
-        Hnz = np.zeros((M, 3, 3))
-        Hnz[:, _K1, _K2] = self._C[..., 2]
-        Hnz[:, _K2, _K1] = self._C[..., 2]
-        self._Hnz = Hnz
+        if self.bond:
+            dz = Dt[..., 2]
+            Hq = dz[:, :, None] * dz[:, None, :]
+            self._Hq = Hq + Hq * np.eye(3)[None]
+            Hnz = np.zeros((M, 3, 3))
+            Hnz[:, _K1, _K2] = self._C[..., 2]
+            Hnz[:, _K2, _K1] = self._C[..., 2]
+            self._Hnz = Hnz
+        self._triple = _dot(Dt[:, 0], self._C[:, 0])               # D_0 . (D_1 x D_2)
+        # per-corner contiguous copies for the volume projection's cubic
+        self._Tk = tuple(np.ascontiguousarray(T[:, k]) for k in range(3))
+        self._Dk = tuple(np.ascontiguousarray(Dt[:, k]) for k in range(3))
+        self._Ck = tuple(np.ascontiguousarray(self._C[:, k]) for k in range(3))
         self._pattern = {}       # KKT sparsity patterns of this topology (see _kkt_solve)
+        self._fused_at = None    # (s, A, Z or None, V, E_wall) of the last fused evaluation
         self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
         self._rc = None          # triplet rows and columns of the Hessian
 
@@ -114,14 +142,28 @@ class DropProblem:
         return V
 
     def parts(self, s):
-        """Dimensionless A_lv, A_sl (footprint), Z = int z dV, E_wall, V and E."""
+        """Dimensionless A_lv, A_sl (footprint), Z = int z dV, E_wall, V and E.
+
+        At the point of the last fused evaluation (a converged Newton iterate) its terms
+        are taken as they are (the same forms, summed in another order: round-off)."""
+        last = self._fused_at
+        if last is not None and np.array_equal(last[0], s):
+            X = self.X0 + s[:, None] * self.D
+            _, A, Z, V, Ew = last
+            if Z is None:
+                Z = float(total(GRAVITY, X, self.T))
+            P = X[self.line, :2]
+            Pj = np.concatenate((P[1:], P[:1]))
+            Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
+            return dict(A=float(A), Asl=Asl, Z=Z, Ew=Ew, V=float(V),
+                        E=float(A) + self.bond * Z + Ew)
         X = self.positions(s)
         co = self._corners(X)
         A = float(total(AREA, X, self.T, co))
         Z = float(total(GRAVITY, X, self.T, co))
         V = float(total(VOLUME, X, self.T, co))
         P = X[self.line, :2]
-        Ew = wall_terms(P, self.wall, hessian=False)[0]
+        Ew = wall_energy(P, self.wall)
         Pj = np.concatenate((P[1:], P[:1]))          # np.roll(P, -1, axis=0)
         Asl = 0.5 * np.sum(P[:, 0] * Pj[:, 1] - Pj[:, 0] * P[:, 1])
         if self.groove is not None:
@@ -138,7 +180,7 @@ class DropProblem:
             E += self.bond * total(GRAVITY, X, self.T, co)
             if self.groove is not None:
                 E += self.bond * self._line_integral(X, self.groove.gravity)[0]
-        return E + wall_terms(X[self.line, :2], self.wall, hessian=False)[0]
+        return E + wall_energy(X[self.line, :2], self.wall)
 
     def evaluate(self, s, p=0.0, hessian=True):
         """E, dE/ds, V, dV/ds and (optionally) the sparse Hessian of E - p V in s."""
@@ -163,16 +205,17 @@ class DropProblem:
         it against :meth:`_evaluate_kernels`, the definitions, at round-off level."""
         X = self.X0 + s[:, None] * self.D
         XT = X[self.T]                                   # (M, 3 corners, xyz)
-        a, b, c = XT[:, 0], XT[:, 1], XT[:, 2]
+        a = XT[:, 0]
         Dt = self._Dt
-        n = cross(b - a, c - a)
+        X1, X2 = XT[:, _K1], XT[:, _K2]                  # corners k + 1, k + 2
+        e = X1 - X2                                      # e_k = X_{k+1} - X_{k+2}
+        n = cross(e[:, 1], e[:, 2])                      # (c - a) x (a - b) = (b - a) x (c - a)
         nn = np.sqrt(_dot(n, n))
         nh = n / nn[:, None]
-        e = XT[:, _K1] - XT[:, _K2]                      # e_k = X_{k+1} - X_{k+2}
         JD = cross(Dt, e)                                # dn/ds_k = d_k x e_k
         gA = 0.5 * _dot(nh[:, None, :], JD)
-        E = 0.5 * nn.sum()
-        cr = cross(XT[:, _K1], XT[:, _K2])               # X_{k+1} x X_{k+2}
+        A = E = 0.5 * nn.sum()
+        cr = cross(X1, X2)                               # X_{k+1} x X_{k+2}
         V = _dot(a, cr[:, 0]).sum() / 6.0
         gV = _dot(Dt, cr) / 6.0
         gt = gA
@@ -183,7 +226,7 @@ class DropProblem:
             x = np.ascontiguousarray(XT[..., 0])
             z = np.ascontiguousarray(XT[..., 2])
             yn = np.ascontiguousarray(e[..., 1])         # y_{k+1} - y_{k+2}
-            xn = XT[:, _K2, 0] - XT[:, _K1, 0]           # x_{k+2} - x_{k+1}
+            xn = -e[..., 0]                              # x_{k+2} - x_{k+1}
             nz = _dot(x, yn)
             S = z.sum(1)
             q = 0.5 * (_dot(z, z) + S * S)
@@ -195,6 +238,7 @@ class DropProblem:
             gt = gt + bond * gZ
         P = X[self.line, :2]
         Ew, gw, _ = wall_terms(P, self.wall, False)
+        self._fused_at = (s.copy(), A, float(Z) if bond else None, V, Ew)
         E = E + Ew
         N = self.N
         gs = np.bincount(self._Tf, weights=gt.ravel(), minlength=N)
@@ -210,17 +254,19 @@ class DropProblem:
         """Hessian of E - p V from the intermediates of :meth:`_evaluate_fused`."""
         C = self._C
         M = len(XT)
-        HA = (np.einsum("mak,mbk->mab", JD, JD) - gA[:, :, None] * gA[:, None, :] * 4.0) \
-            / nn[:, None, None]
+        # J_a . J_b as three outer products (einsum "mak,mbk->mab" ran 3-4x slower)
+        J0, J1, J2 = JD[..., 0], JD[..., 1], JD[..., 2]
+        JJ = J0[:, :, None] * J0[:, None, :] + J1[:, :, None] * J1[:, None, :] \
+            + J2[:, :, None] * J2[:, None, :]
+        HA = (JJ - gA[:, :, None] * gA[:, None, :] * 4.0) / nn[:, None, None]
+        # corner pair (p, q) = (r + 1, r + 2) of C_r = d_p x d_q, all three r at once
+        t = np.einsum("mk,mrk->mr", nh, C)
+        HA[:, _K1, _K2] += t
+        HA[:, _K2, _K1] += t
         HV = np.zeros((M, 3, 3))
-        for r in range(3):        # pair (p, q) = (r + 1, r + 2): C_r = d_p x d_q
-            pp, qq = _K1[r], _K2[r]
-            t = _dot(nh, C[:, r])
-            HA[:, pp, qq] += t
-            HA[:, qq, pp] += t
-            t = _dot(XT[:, r], C[:, r]) / 6.0
-            HV[:, pp, qq] = t
-            HV[:, qq, pp] = t
+        t = np.einsum("mrk,mrk->mr", XT, C) / 6.0
+        HV[:, _K1, _K2] = t
+        HV[:, _K2, _K1] = t
         Hs = 0.5 * HA - p * HV
         if self.bond:
             q, nz, gnz, gq = grav
@@ -298,6 +344,62 @@ class DropProblem:
     def project_volume(self, s, maxit=30, gV=None):
         """Move along dV/ds until V = V0 to round-off; returns the new s.
 
+        With fixed move directions (no grooves) V(s + beta d) is a cubic in beta (each
+        triangle's volume is trilinear in its corners): its four coefficients cost one pass
+        over the triangles and its root is found by scalar Newton (:meth:`_project_cubic`).
+        On grooves, or if that root search fails, :meth:`_project_secant`.
+        """
+        if self.groove is None:
+            out = self._project_cubic(s, gV)
+            if out is not None:
+                return out
+        return self._project_secant(s, maxit, gV)
+
+    def _project_cubic(self, s, gV=None):
+        """Root of the cubic 6 V(beta) = c0 + c1 beta + c2 beta^2 + c3 beta^3 along
+        d = gV / |gV|^2 (gV at s, or the one passed in), or None if scalar Newton from
+        beta = 0 does not settle. Per triangle, with A_k the corners at s and
+        d_k D_k their moves (C_k = D_{k+1} x D_{k+2}), c0 = A_0 . (A_1 x A_2),
+        c1 = sum_k d_k D_k . (A_{k+1} x A_{k+2}), c2 = sum_k d_{k+1} d_{k+2} A_k . C_k,
+        c3 = d_0 d_1 d_2 D_0 . C_0. Corner by corner ((M, 3) arrays): the three corner
+        cross products cost what one volume evaluation's gathers and cross product do."""
+        X = self.X0 + s[:, None] * self.D
+        T0, T1, T2 = self._Tk
+        A0, A1, A2 = X[T0], X[T1], X[T2]
+        c12, c20, c01 = cross(A1, A2), cross(A2, A0), cross(A0, A1)
+        D0, D1, D2 = self._Dk
+        if gV is None:
+            gV = (np.bincount(T0, weights=_dot(D0, c12), minlength=self.N)
+                  + np.bincount(T1, weights=_dot(D1, c20), minlength=self.N)
+                  + np.bincount(T2, weights=_dot(D2, c01), minlength=self.N)) / 6.0
+        d = gV / _vdot(gV, gV)
+        d0, d1, d2 = d[T0], d[T1], d[T2]
+        C0, C1, C2 = self._Ck
+        # sums by einsum, not BLAS dot: OpenBLAS threads its ddot above ~10^4 entries, and
+        # on a busy machine the thread hand-off cost ~14 ms per product (measured, M = 60k)
+        ein = np.einsum
+        c0 = ein("mk,mk->", A0, c12)
+        c1 = ein("m,mk,mk->", d0, D0, c12) + ein("m,mk,mk->", d1, D1, c20) \
+            + ein("m,mk,mk->", d2, D2, c01)
+        c2 = ein("m,mk,mk->", d1 * d2, A0, C0) + ein("m,mk,mk->", d2 * d0, A1, C1) \
+            + ein("m,mk,mk->", d0 * d1, A2, C2)
+        c3 = ein("m,m->", d0 * d1 * d2, self._triple)
+        f0 = c0 - 6.0 * self.V0
+        tol = 6.0 * _VTOL * 1e-2 * self.V0     # the cubic's own round-off, far below _VTOL
+        b = 0.0
+        for _ in range(30):
+            f = f0 + b * (c1 + b * (c2 + b * c3))
+            if abs(f) <= tol:
+                return s + b * d
+            df = c1 + b * (2.0 * c2 + 3.0 * b * c3)
+            if not (math.isfinite(f) and math.isfinite(df)) or df == 0.0:
+                return None
+            b -= f / df
+        return None
+
+    def _project_secant(self, s, maxit=30, gV=None):
+        """:meth:`project_volume` by secant iterations on measured volumes.
+
         Secant iterations on beta in V(s + beta d) = V0 with d = gV / |gV|^2 (gV at s, or
         the one passed in): after a KKT step the volume is already right to first order,
         so one or two volume-only evaluations reach round-off.
@@ -309,7 +411,7 @@ class DropProblem:
         s = s.copy()
         if gV is None:
             _, gV = self.volume(s, grad=True)
-        d = gV / (gV @ gV)
+        d = gV / _vdot(gV, gV)
         V = self.volume_only(s)
         b0, V0b = 0.0, V
         b1 = self.V0 - V           # first guess: dV/dbeta = 1 at beta = 0
@@ -331,7 +433,7 @@ class DropProblem:
             V, g = self.volume(s, grad=True)
             if abs(V - self.V0) <= vtol:
                 return s
-            s = s + (self.V0 - V) / (g @ g) * g
+            s = s + (self.V0 - V) / _vdot(g, g) * g
         V = self.volume_only(s)
         if not abs(V - self.V0) <= 1e-12 * self.V0:
             raise ConvergenceError("volume projection failed", maxit, abs(V - self.V0) / self.V0,
@@ -399,10 +501,21 @@ def _kkt_pattern(H):
         rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
         cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
         lin = cols.astype(np.int64) * (n + 1) + rows
-        uniq, inv = np.unique(lin, return_inverse=True)
-        indices = (uniq % (n + 1)).astype(np.int32)
-        indptr = np.searchsorted(uniq // (n + 1), np.arange(n + 2)).astype(np.int32)
-        pat = (inv.ravel(), len(uniq), indices, indptr)
+        # np.unique(lin, return_inverse=True) by a stable sort (timsort runs on the
+        # triangle-ordered layout: 1.5-1.8x faster at 26k-102k triplets, same arrays)
+        order = np.argsort(lin, kind="stable")
+        srt = lin[order]
+        new = np.empty(len(srt), bool)
+        new[:1] = True
+        np.not_equal(srt[1:], srt[:-1], out=new[1:])
+        uniq = srt[new]
+        inv = np.empty(len(lin), np.int64)
+        inv[order] = np.cumsum(new) - 1
+        colu, rowu = np.divmod(uniq, n + 1)
+        indices = rowu.astype(np.int32)
+        indptr = np.zeros(n + 2, np.int32)
+        np.cumsum(np.bincount(colu, minlength=n + 1), out=indptr[1:])
+        pat = _KKTPattern(inv, len(uniq), indices, indptr)
         if len(_PATTERN) > 32:
             _PATTERN.clear()
         _PATTERN[key] = pat
@@ -423,11 +536,62 @@ def _kkt_solve(H, g, shift=0.0):
     from scipy.sparse import csc_matrix
     from scipy.sparse.linalg import splu
 
-    inv, nnz, indices, indptr = _kkt_pattern(H)
+    pat = _kkt_pattern(H)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
-    data = np.bincount(inv, weights=vals, minlength=nnz)
-    K = csc_matrix((data, indices, indptr), shape=(n + 1, n + 1))
-    return splu(K, **_SPLU_OPTS), n
+    if pat.order is not None:
+        # the column order of this pattern is known: factorise the matrix with its columns
+        # already in that order (same factors, without COLAMD's analysis)
+        data = np.bincount(pat.pinv, weights=vals, minlength=pat.nnz)
+        K = csc_matrix((data, pat.pindices, pat.pindptr), shape=(n + 1, n + 1))
+        return _Permuted(splu(K, permc_spec="NATURAL", relax=1, panel_size=1), pat.order), n
+    data = np.bincount(pat.inv, weights=vals, minlength=pat.nnz)
+    K = csc_matrix((data, pat.indices, pat.indptr), shape=(n + 1, n + 1))
+    lu = splu(K, **_SPLU_OPTS)
+    pat.learn_order(lu.perm_c)
+    return lu, n
+
+
+class _KKTPattern:
+    """CSC pattern of one KKT triplet layout: ``inv`` sums the triplet values into the
+    ``nnz`` entries of (``indices``, ``indptr``). After the first factorisation it also
+    holds that factorisation's final column order (COLAMD's ordering, post-ordered by
+    SuperLU; it depends on the pattern only) and the pattern with its columns permuted
+    so (``pinv``, ``pindices``, ``pindptr``): SuperLU with the natural ordering on that
+    matrix computes the same factors (measured: identical row pivots and bitwise equal
+    solutions at N = 331, 1261, 4921) without repeating the ordering, ~30 % of a
+    factorisation at N = 1261."""
+
+    __slots__ = ("inv", "nnz", "indices", "indptr", "order", "pinv", "pindices", "pindptr")
+
+    def __init__(self, inv, nnz, indices, indptr):
+        self.inv, self.nnz, self.indices, self.indptr = inv, nnz, indices, indptr
+        self.order = self.pinv = self.pindices = self.pindptr = None
+
+    def learn_order(self, perm_c):
+        """Store the column order of a factorisation whose ``perm_c`` is given (column j
+        of the permuted matrix is column order[j] of the original)."""
+        order = np.argsort(perm_c)
+        lengths = np.diff(self.indptr)[order]
+        pindptr = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+        # entries of the permuted matrix, in the original's entry numbering
+        src = np.repeat(self.indptr[order] - pindptr[:-1], lengths) + np.arange(self.nnz)
+        pos = np.empty(self.nnz, np.int64)
+        pos[src] = np.arange(self.nnz)
+        self.pinv, self.pindices, self.pindptr = pos[self.inv], self.indices[src], pindptr
+        self.order = order
+
+
+class _Permuted:
+    """``solve`` of the KKT matrix K from the factors of K[:, order]."""
+
+    def __init__(self, lu, order):
+        self._lu, self._order = lu, order
+
+    def solve(self, b):
+        y = self._lu.solve(b)
+        x = np.empty_like(y)
+        x[self._order] = y
+        return x
 
 
 # Below this many unknowns the KKT matrix is factorised dense (LAPACK getrf): measured
@@ -436,19 +600,23 @@ _DENSE_N = 160
 
 
 class _DenseLU:
-    """Dense LU factors with the ``solve`` of scipy's SuperLU object."""
+    """Dense LU factors (LAPACK getrf, partial pivoting) with the ``solve`` of scipy's
+    SuperLU object. LAPACK is called directly: scipy.linalg.lu_factor / lu_solve compute the
+    same factors but their argument handling cost about as much as the factorisation itself
+    below a hundred unknowns."""
 
     def __init__(self, K):
-        from scipy.linalg import lu_factor
+        from scipy.linalg.lapack import dgetrf
 
-        self._lu = lu_factor(K, check_finite=False)
-        if not np.all(np.isfinite(self._lu[0])) or np.any(np.diag(self._lu[0]) == 0.0):
+        lu, self._piv, info = dgetrf(K, overwrite_a=1)
+        if info < 0 or not np.all(np.isfinite(lu)) or np.any(np.diag(lu) == 0.0):
             raise RuntimeError("Factor is exactly singular")
+        self._lu = lu
 
     def solve(self, b):
-        from scipy.linalg import lu_solve
+        from scipy.linalg.lapack import dgetrs
 
-        return lu_solve(self._lu, b, check_finite=False)
+        return dgetrs(self._lu, self._piv, b)[0]
 
 
 def _kkt_dense(H, g, shift):
@@ -460,10 +628,11 @@ def _kkt_dense(H, g, shift):
         idx = np.arange(n)
         rows = np.concatenate([H.rows, idx, np.full(n, n), idx])
         cols = np.concatenate([H.cols, np.full(n, n), idx, idx])
-        lin = rows.astype(np.int64) * (n + 1) + cols
+        # column-major (LAPACK's order): the transpose of the reshaped sum is K, no copy
+        lin = cols.astype(np.int64) * (n + 1) + rows
         H.prob._pattern[key] = (H.rows, H.cols, lin)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
-    K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1)
+    K = np.bincount(lin, weights=vals, minlength=(n + 1) ** 2).reshape(n + 1, n + 1).T
     return _DenseLU(K)
 
 
@@ -492,7 +661,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
                                dict(state or {}, **e.state)) from None
     ev = prob.evaluate_lazy(s)      # reused by the first iteration (same s)
     E, g, V, gV, _ = ev
-    p = (g @ gV) / (gV @ gV)
+    p = _vdot(g, gV) / _vdot(gV, gV)
     history = []
     fallbacks = 0
     nfact = 0
@@ -504,9 +673,9 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         # extra iteration of the chord's linear convergence
         chord = chord_ok and lu is not None and history and history[-1] < 1e-3 and big
         E, g, V, gV, hess = ev   # at s: from before the loop, or the accepted trial point
-        p_ls = (g @ gV) / (gV @ gV)
+        p_ls = _vdot(g, gV) / _vdot(gV, gV)
         r = g - p_ls * gV
-        res = np.linalg.norm(r) / max(np.linalg.norm(g), 1e-300)
+        res = _norm(r) / max(_norm(g), 1e-300)
         if history and chord_ok and res > 0.1 * history[-1]:
             chord_ok = False   # the chord step did not contract: refactorise from now on
         history.append(res)
@@ -520,7 +689,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         step = None
         if chord:
             sol = lu.solve(rhs)
-            if np.all(np.isfinite(sol)) and r @ sol[:-1] < 0:
+            if np.all(np.isfinite(sol)) and _vdot(r, sol[:-1]) < 0:
                 step = (sol[:-1], p - sol[-1])
             else:
                 chord_ok = False
@@ -541,7 +710,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
                 # mostly along that mode and r @ ds has a random sign at ~1e-14 |E|
                 # (measured: rejecting it stalled Newton at residual 1e-9, taking it
                 # reached 6e-15 in two steps)
-                if r @ ds < 1e-13 * abs(E) or np.linalg.norm(ds) < 1e-14 * (1 + np.linalg.norm(s)):
+                if _vdot(r, ds) < 1e-13 * abs(E) or _norm(ds) < 1e-14 * (1 + _norm(s)):
                     step = (ds, p_new)
                     chord_ok = shift == 0.0
                     break
@@ -557,7 +726,7 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
         # the shortened ones with the energy alone)
         alpha = 1.0
         accepted = False
-        slope = r @ ds
+        slope = _vdot(r, ds)
         ev_t = None
         for _ in range(30):
             try:
