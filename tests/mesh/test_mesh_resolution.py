@@ -95,15 +95,15 @@ def test_resolution_shrinks_with_looser_tol():
 def test_plan_is_the_smallest_meeting_the_law(theta, bond, tol):
     n = plan_rings(tol, theta, bond)
     assert n % 2 == 0 and n >= 4
-    assert predicted_estimate(n, theta, bond) <= tol / 1.5 or n == 128
+    assert predicted_estimate(n, theta, bond) <= tol / 1.25 or n == 128
     if n > 4:
-        assert predicted_estimate(n - 2, theta, bond) > tol / 1.5
+        assert predicted_estimate(n - 2, theta, bond) > tol / 1.25
 
 
 def test_next_rings_aims_at_tol_and_at_most_doubles():
     n = next_rings(8, 2e-3, 1e-3, 60.0, 0.0)
     assert 8 < n <= 16
-    # the law scaled to the measured miss meets tol / 1.5 at n
+    # the law scaled to the measured miss meets tol / 1.25 at n
     scale = 2e-3 / predicted_estimate(8, 60.0, 0.0)
-    assert scale * predicted_estimate(n, 60.0, 0.0) <= 1e-3 / 1.5
+    assert scale * predicted_estimate(n, 60.0, 0.0) <= 1e-3 / 1.25
     assert next_rings(8, 1.0, 1e-5, 60.0, 0.0) == 16

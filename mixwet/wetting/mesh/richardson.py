@@ -62,8 +62,11 @@ _LAW_B = np.array([[0.0082, 0.00689, 0.0131],
                    [0.334, 0.245, 0.0291],
                    [0.382, 0.413, 0.182],
                    [0.772, 0.273, 0.588]])
-# the plan aims at tol / _PLAN_MARGIN: the law under-predicts the estimate by up to 1.9x
-_PLAN_MARGIN = 1.5
+# the plan aims at tol / _PLAN_MARGIN (the law is a fit: a plan that misses re-plans).
+# Vertices solved over tol 1e-3 and 1e-4 on the calibration grid (30 scenes) and the
+# held-out one (12): margin 1.5 1.08e6 and 1.87e5 (1 miss), 1.25 0.96e6 and 1.64e5
+# (7 misses), 1.0 0.87e6 and 2.18e5 (19 misses)
+_PLAN_MARGIN = 1.25
 _MIN_PLAN_RINGS = 4
 
 
@@ -118,7 +121,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> 
     """Middle ring count n1 (even) of the first try for a requested tolerance.
 
     ``law`` "flat": the smallest n1 >= 4 whose predicted estimate (:func:`predicted_estimate`)
-    is below tol / 1.5. "uncalibrated" (stripes, grooves): the old h^2 law with its 20-ring
+    is below tol / 1.25. "uncalibrated" (stripes, grooves): the old h^2 law with its 20-ring
     floor (:func:`rings_for_tol`).
 
     Parameters
@@ -135,7 +138,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> 
     Examples
     --------
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
-    (8, 20, 52)
+    (8, 18, 48)
     """
     if law != "flat":
         return rings_for_tol(tol)
@@ -148,7 +151,7 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     """Middle ring count of the next try when the estimate ``err`` [-] missed ``tol`` [-].
 
     With the scene and the "flat" law: the calibrated law scaled to the measured estimate,
-    err / E_law(n1), is solved for tol / 1.5. Otherwise (stripes, grooves): the slowest outputs fall
+    err / E_law(n1), is solved for tol / 1.25. Otherwise (stripes, grooves): the slowest outputs fall
     as h^2, aim there with 15 % margin. Never more than doubling (a coarse estimate may be
     pre-asymptotic and far too large), at least n1 + 2.
 
@@ -196,13 +199,13 @@ def check_asymptotic(keys, best, raw, err, levels, scene):
 
 
 # Calibrated coefficients of the flat substrate's estimate on self-similar (hexagonal) ring
-# families, err = c |R(n1, 2 n1) - R(n1/2, n1)|: c = min(3/7, 0.2 (n1/4)^0.3) for the base
-# diameters, areas, energy and pressure and c = min(1, 0.05 n1^0.9) for the apex height (the
-# grid convergence index above gives 3/7 and 1). Fitted on the calibration grid of
-# benchmarks/calibrate_mesh_estimate.py (theta 20-80 deg, Bo 0, 1, 5, n1 4-32: the
-# coefficients with the largest median true/estimate whose worst case stays at the GCI's,
-# 0.78); on the held-out grid (30, 60, 90 deg, Bo 0, 1, 1.59) true/estimate has median
-# 0.45, worst 0.71 (GCI: 0.26, 0.54). At small n1 the GCI overstates the error most: the
+# families, err = c |R(n1, 2 n1) - R(n1/2, n1)|: c = min(3/7, 0.25 (n1/4)^0.3) for the base
+# diameters, areas, energy and pressure and c = min(1, 0.15 n1^0.7) for the apex height (the
+# grid convergence index above gives 3/7 and 1). Chosen on the calibration grid of
+# benchmarks/calibrate_mesh_estimate.py (its hexagonal solves: theta 20-130 deg, Bo 0, 1, 5,
+# n1 4-32) as the power laws with the largest median true/estimate, 0.31 (GCI 0.23), whose
+# worst case stays at the GCI's, 0.78; on the held-out grid (30, 60, 90 deg, Bo 0, 1, 1.59)
+# median 0.32 (0.26), worst 0.54 (0.54). At small n1 the GCI overstates the error most: the
 # coarsest level n1/2 is pre-asymptotic, most of all for the apex height.
 _CAL_INT = (0.25, 0.3, 3.0 / 7.0)
 _CAL_HEIGHT = (0.15, 0.7, 1.0)
