@@ -31,7 +31,7 @@ _DEFAULT_TOL = 1e-4   # the tol of solve_mesh when neither tol nor rings is give
 
 def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int | None = None,
                   extrapolate: bool = True, delta: float | None = None, gtol: float = 1e-10,
-                  maxiter: int = 60) -> DropResult:
+                  maxiter: int = 60, band_start=None) -> DropResult:
     """Drop on a grooved substrate (depth > 0) through the model ``grooves`` names.
 
     "explicit" and "effective" call that model's driver. "auto" takes the explicit model
@@ -40,32 +40,33 @@ def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int
     ``extra["auto"]``); where both apply and the explicit solve raises a ConvergenceError,
     the effective model answers and ``extra["explicit_failure"]`` says why. Options as
     :func:`solve_mesh` (``tol`` None with ``rings``: no tolerance asked; the effective
-    model still judges its band edge against 1e-4).
+    model still judges its band edge against 1e-4); ``band_start`` goes to the effective model.
     """
     kw = dict(rings=rings, extrapolate=extrapolate, gtol=gtol, maxiter=maxiter)
+    kw_eff = dict(kw, start=band_start)
     tol_eff = _DEFAULT_TOL if tol is None else tol
     if grooves == "explicit":
         return solve_grooved_explicit(scene, tol, delta=delta, **kw)
     if grooves == "effective":
-        return solve_grooved_effective(scene, tol_eff, **kw)
+        return solve_grooved_effective(scene, tol_eff, **kw_eff)
     choice_ = auto_choice(scene)
     more = {}
     if choice_["mode"] == "explicit" and effective_applies(scene):
         try:
             r = solve_grooved_explicit(scene, tol, delta=delta, **kw)
         except ConvergenceError as e:
-            r = solve_grooved_effective(scene, tol_eff, **kw)
+            r = solve_grooved_effective(scene, tol_eff, **kw_eff)
             more["explicit_failure"] = str(e)
     elif choice_["mode"] == "explicit":
         r = solve_grooved_explicit(scene, tol, delta=delta, **kw)
     else:
-        r = solve_grooved_effective(scene, tol_eff, **kw)
+        r = solve_grooved_effective(scene, tol_eff, **kw_eff)
     return r.replace(extra=dict(r.extra, auto=choice_, **more))
 
 
 def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, extrapolate: bool = True,
                delta: float | None = None, gtol: float = 1e-10, maxiter: int = 60,
-               grooves: str = "auto") -> DropResult:
+               grooves: str = "auto", band_start=None) -> DropResult:
     """Equilibrium drop by energy minimisation on a triangulated surface.
 
     Minimises E = gamma_lv A_lv + int (gamma_sl - gamma_sv) dA + rho g int z dV over the
@@ -106,6 +107,10 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         falling back to effective where both apply and the explicit solve fails
         (``extra["explicit_failure"]`` then says why); ``extra["auto"]`` records the
         choice and its margin (:func:`.substrates.grooves.auto_choice`).
+    band_start : BandStart, optional
+        Effective groove model: where a neighbouring drop's pinning edge was
+        (:class:`.substrates.effective.BandStart`, e.g. the previous composition of a sweep);
+        it changes where the edge search starts, not its answer.
 
     Returns
     -------
@@ -147,7 +152,7 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
     rings = None if rings is None else int(rings)
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0:
         r = solve_grooved(scene, tol, grooves, rings=rings, extrapolate=extrapolate,
-                          delta=delta, gtol=gtol, maxiter=int(maxiter))
+                          delta=delta, gtol=gtol, maxiter=int(maxiter), band_start=band_start)
     else:
         r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
                           rings=rings, extrapolate=extrapolate)

@@ -50,6 +50,7 @@ Gibbs criterion: Oliver, Huh, Mason, J. Colloid Interface Sci. 59 (1977) 568-581
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -60,7 +61,7 @@ from ..levels import first_rings, solve_problem
 from ..problem import MeshProblem
 from ..wall import striped_wall
 
-__all__ = ["groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
+__all__ = ["BandStart", "groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
            "wicks", "wicking_result", "rivulet_limit_deg", "start_stretch_for_band", "band_wall",
            "band_problem"]
 
@@ -276,8 +277,45 @@ def _coarse_close(coarse, pitch) -> bool:
     return abs(f2 * (b2 - b1) / (f2 - f1)) < _COARSE_EDGES * pitch
 
 
+@dataclass(frozen=True)
+class BandStart:
+    """Where a neighbouring drop's pinning edge was: the start of the edge search.
+
+    ``stages`` holds, per stage of the edge decision, ``(level_set, edge, slope)``: the
+    fixed middle ring count of the stage's band solves (0 for the first stage, whose solves
+    run to tol), the edge index j of its answer (band half-width j pitch + the edge offset)
+    and the angle across per edge there [deg] (negative). Read from a result by
+    :meth:`from_result`. The edge search answers the smallest edge whose angle across is at
+    most the limit; a start only changes which edges it solves on the way (and whether the
+    coarse probes that locate a first start are needed), so a sweep that passes the previous
+    composition's start gets the answers of one that does not.
+
+    Examples
+    --------
+    >>> BandStart.from_result(None) is None
+    True
+    >>> BandStart(((0, 647, -0.12), (40, 643, -0.12))).at(40)
+    (643, -0.12)
+    """
+
+    stages: tuple = ()
+
+    @classmethod
+    def from_result(cls, result):
+        """The start a solved drop gives its neighbour (None unless its band was searched)."""
+        stages = getattr(result, "extra", {}).get("edge_stages") if result is not None else None
+        return cls(tuple(tuple(st) for st in stages)) if stages else None
+
+    def at(self, level_set):
+        """(edge, slope) of the stage with this level set, or None."""
+        for n, j, sl in self.stages:
+            if n == level_set:
+                return int(j), float(sl)
+        return None
+
+
 def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e-10,
-                            maxiter=60):
+                            maxiter=60, start=None):
     """Drop on a grooved substrate through the effective model (see the module text).
 
     The mesh solves run at ``max(tol, TOL_FLOOR)``; the result is converged only if its
@@ -291,8 +329,11 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
 
     The driver of this model: every solve is a band problem (:func:`band_problem`) solved
     by the level loop (:func:`..levels.solve_problem`); ``rings``, ``extrapolate``, ``gtol``
-    and ``maxiter`` as :func:`..solver.solve_mesh`. Returns the DropResult of the chosen
-    band with ``extra`` holding the band half-width, the Wenzel angle and beta.
+    and ``maxiter`` as :func:`..solver.solve_mesh`. ``start`` (:class:`BandStart`, e.g. of
+    the previous composition in a sweep) starts the edge search at a neighbour's edge instead
+    of the coarse probes' root; the regime probes are solved either way. Returns the
+    DropResult of the chosen band with ``extra`` holding the band half-width, the Wenzel
+    angle and beta, and ``edge_stages`` (the :class:`BandStart` of this drop).
     """
     options = dict(rings=rings, extrapolate=extrapolate, gtol=gtol, maxiter=maxiter)
     sub = scene.substrate
@@ -325,6 +366,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             "grooves='explicit')", 0, 0.25 * sub.pitch / a_w,
             {"scene": scene})
     coarse = []     # (b, f) of the coarse regula falsi probes: a slope for the edge search
+    hinted = None   # (edge, slope) of the start's first stage, when it replaces the coarse root
     # theta_perp falls as the band widens; at b = 1.05 a_W the band does not bind
     hi = 1.05 * a_w
     f_hi = theta_perp(hi, 1e-3, rings=16)[0] - lim
@@ -370,7 +412,11 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             th_y = float(scene.contact_angle)
             b_star = cap_radius(float(scene.volume), th_y) * math.sin(math.radians(th_y))
         b_star = b_star if deposited else None
-        for it in range(0 if deposited else 40):  # noqa: B007  (regula falsi (Illinois) in b)
+        hinted = None if deposited or start is None else start.at(0)
+        if hinted is not None:   # a neighbour's edge replaces the coarse root as the start
+            b_star = hinted[0] * sub.pitch + (
+                sub.pitch / 4 if sub.profile == "sinusoidal" else sub.ridge_width / 2)
+        for it in range(0 if deposited or hinted else 40):  # noqa: B007  (regula falsi (Illinois) in b)
             b_new = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             try:
                 f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
@@ -403,10 +449,16 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
     # change the answer, and the returned band is checked against the pinning condition
     off = sub.pitch / 4 if sub.profile == "sinusoidal" else sub.ridge_width / 2
 
-    edges = {}     # every solved edge j -> (theta_perp, result)
+    edges = {}     # every solved edge j -> (theta_perp, result) at the current resolution
+    level_set = None   # None: the band solves to tol; else their fixed middle ring count
 
     def at_edge(j):
-        edges[j] = theta_perp(j * sub.pitch + off, tol)
+        b_j = j * sub.pitch + off
+        if level_set is None:
+            edges[j] = theta_perp(b_j, tol)
+        else:
+            r_j = _solve_band(scene, tol, b_j, a_w, **dict(options, rings=level_set))
+            edges[j] = (r_j.contact_angle_perpendicular, r_j)
         return edges[j]
 
     if f_hi <= 0 and not deposited:
@@ -416,14 +468,47 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         # slope per edge of the two coarse probes nearest the coarse root (a first step)
         near = sorted(coarse, key=lambda bf: abs(bf[0] - b_star))[:2]
         slope = None
-        if len(near) == 2 and near[0][0] != near[1][0]:
+        if hinted is not None:
+            slope = hinted[1]
+        elif len(near) == 2 and near[0][0] != near[1][0]:
             slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
         j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene,
                                     slope if slope is not None and slope < 0 else None)
         refinement = "edge search: " + search
-        b = j * sub.pitch + off
         band = band_edge_error(edges[j], edges[j - 1], lim)
+        stages = [(0, j, edges[j][0] - edges[j - 1][0])]
+        # the angle across converges more slowly than the outputs (O(h), and pre-asymptotic
+        # while the mesh does not resolve the pinning step): where the edge is uncertain by
+        # more than tol allows and one doubling of the rings is predicted to bring it within
+        # tol, the edge is searched again on the doubled level set, from this edge
+        while rings is None:
+            n_next = _refined_level_set(edges[j], edges[j - 1], lim, band, tol_asked)
+            if n_next is None:
+                break
+            slope_j = edges[j][0] - edges[j - 1][0]
+            # start: this edge, or the neighbour's answer at n_next shifted as the previous
+            # stage's answer moved against the neighbour's
+            j_start, prev = j, None if start is None else start.at(stages[-1][0])
+            nxt = None if start is None else start.at(n_next)
+            if prev is not None and nxt is not None:
+                j_start = min(max(j + nxt[0] - prev[0], j_min), j_max)
+                slope_j = nxt[1]
+            kept = (level_set, edges)
+            level_set, edges = n_next, {}
+            try:
+                j_n, r_n, search = _edge_search(at_edge, lim, j_start, j_min, j_max, scene,
+                                                slope_j if slope_j < 0 else None)
+            except ConvergenceError as e:   # keep the coarser answer and its estimate
+                level_set, edges = kept
+                refinement += f"; on {n_next // 2}-{2 * n_next} rings failed ({e})"
+                break
+            j, r = j_n, r_n
+            refinement += f"; on {n_next // 2}-{2 * n_next} rings: " + search
+            band = band_edge_error(edges[j], edges[j - 1], lim)
+            stages.append((n_next, j, edges[j][0] - edges[j - 1][0]))
+        b = j * sub.pitch + off
     else:
+        stages = []
         refinement = "none (as deposited)" if deposited else "none (band does not bind)"
         b = edge_positions(sub, b_star)
         r = _solve_band(scene, tol, b, a_w, **options)
@@ -439,6 +524,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
                  roughness=sub.roughness, band_unconstrained=bool(f_hi > 0),
                  pinning="as-deposited (Young cap width)" if deposited else "Gibbs limit",
                  width_quantum=quantum, band_refinement=refinement,
+                 edge_stages=tuple(stages),
                  rivulet_limit_deg=rivulet_limit_deg(th_w))
     ok = bool(err <= tol_asked)
     reason = r.reason if ok else (
@@ -524,6 +610,41 @@ def band_edge_error(at_hi, at_lo, lim) -> dict:
 
 
 
+# finest middle ring count of the edge decision's level sets (its finest level: 2 x this)
+_EDGE_MAX_RINGS = 80
+
+
+def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
+    """Middle ring count of the level set on which to search the pinning edge again, or None.
+
+    The edge estimate ``band`` (:func:`band_edge_error`) plus the mesh estimate of the edge's
+    solve misses ``tol`` [-]: the rings are doubled if, under the raw angle's first order
+    (the finest level difference d12 halves, the angle error of :func:`_angle_error` becomes
+    1.25 |d12| / 2) and the outputs' h^2 (the mesh estimate / 4), the doubled set is
+    predicted to meet ``tol``; never beyond _EDGE_MAX_RINGS. A prediction only decides
+    whether to try: the answer's estimate is the one measured on the doubled set.
+    """
+    (th_hi, r_hi), (th_lo, r_lo) = at_hi, at_lo
+    mesh = float(r_hi.error_estimate)
+    if mesh + band["estimate"] <= tol:
+        return None
+    n1 = int(r_hi.extra["levels"][1])
+    if 2 * n1 > _EDGE_MAX_RINGS or len(r_hi.extra["levels"]) < 3:
+        return None
+    e_next = 0.0
+    for r in (r_hi, r_lo):
+        a = np.asarray(r.extra["raw"]["contact_angle_perpendicular"], float)
+        e_next = max(e_next, 1.25 * abs(a[-1] - a[-2]) / 2.0)
+    step = th_lo - th_hi
+    if step <= 0:
+        return None
+    k = 0 if th_hi + e_next <= lim < th_lo - e_next else math.ceil(e_next / step)
+    if mesh / 4.0 + k * band["per_edge"] > tol:
+        return None
+    return 2 * n1
+
+
+
 
 # the angle across must fall as the band widens; a rise between solved edges larger than
 # the angle's own measurement scatter (~0.1 deg at tol 1e-4, see the tests) means the solves
@@ -576,14 +697,16 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None):
         if k is None:
             fail(f"no solve at the coarse root's edge {j0} or its neighbours")
         j0 = k
-    # bracket: lo with f > 0, hi with f <= 0. Steps from the last edge: 1.3 times the
-    # predicted distance to the root (from the slope of the last two solves on this side,
-    # or the coarse slope at first), at least 1 edge, at most 4 times the previous step
+    # bracket: lo with f > 0, hi with f <= 0. Steps from the last edge to the predicted
+    # edge of the other sign nearest the root (from the slope of the last two solves on this
+    # side, or the given slope at first): the angle across is close to linear over a few edges,
+    # so the step usually lands on one of the two edges of the answer. At least 1 edge, at
+    # most 4 times the previous step
     def step_from(j_last, f_last, prev_j, prev_f, prev_step):
         sl = (f_last - prev_f) / (j_last - prev_j) if prev_j is not None else slope
         if sl is None or not sl < 0:
             return max(1, 2 * prev_step)
-        want = math.ceil(1.3 * abs(f_last / sl))
+        want = math.ceil(abs(f_last / sl) - 1e-9)
         return int(min(max(1, want), max(4, 4 * prev_step)))
 
     step, prev = 0, (None, None)
