@@ -464,7 +464,7 @@ def _side_inputs(ctx, mv, o) -> _Sides:
 # --- step 2: solve ------------------------------------------------------------------------
 
 def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
-                progress: bool = False, desc: str = "drops", store=None) -> list:
+                progress: bool = False, desc: str = "drops", store=None, chains=None) -> list:
     """Solve drop tasks (:class:`DropTask`) and footprint inverses
     (:class:`~mixwet.analysis.deviation_inputs.FootprintTask`), in order.
 
@@ -477,6 +477,14 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
     store : Checkpoint, optional
         A checkpoint store (:class:`mixwet.analysis.checkpoint.Checkpoint`): tasks found in it
         are not solved again, and every new result is stored as it completes.
+    chains : list, optional
+        A label per task (None: none). A drop task whose label an earlier task carries starts
+        from the result of the last such task already solved when it is handed out (stored
+        or just solved; with the serial scheduler always the previous one): where the
+        effective groove model searches its pinning edge, it starts at that neighbour's
+        (:class:`~mixwet.wetting.mesh.substrates.effective.BandStart`). A start changes
+        which solves the search makes, not its answer, so the results do not depend on the
+        labels, the order or the scheduler.
 
     Returns
     -------
@@ -492,15 +500,29 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
     # identical tasks are solved once (e.g. both sides' drops of a pure liquid)
     uniq = list(dict.fromkeys(tasks))
     if len(uniq) < len(tasks):
+        labels = None
+        if chains is not None:   # a repeated task keeps the label of its first occurrence
+            first = {}
+            for t, c in zip(tasks, chains, strict=True):
+                first.setdefault(t, c)
+            labels = [first[t] for t in uniq]
         solved = solve_tasks(uniq, scheduler=scheduler, workers=workers, progress=progress,
-                             desc=desc, store=store)
+                             desc=desc, store=store, chains=labels)
         by_task = dict(zip(uniq, solved, strict=True))
         return [by_task[t] for t in tasks]
     keys = [_task_key(t) for t in tasks] if store is not None else [None] * len(tasks)
     have = store.get_objects(keys) if store is not None else {}
     out = [have.get(k) if k is not None else None for k in keys]
     todo = [(i, t) for i, t in enumerate(tasks) if keys[i] is None or keys[i] not in have]
-    for i, r in iter_map(_run_task, todo, len(todo), scheduler=scheduler, workers=workers,
+    before = _chain_links(chains, len(tasks))
+
+    def handed_out():
+        # read lazily by iter_map: a task's neighbour is used if solved by then
+        for i, t in todo:
+            start = _band_start(out[before[i]]) if before[i] is not None else None
+            yield i, (t if start is None else _Started(t, start))
+
+    for i, r in iter_map(_run_task, handed_out(), len(todo), scheduler=scheduler, workers=workers,
                          progress=progress, desc=desc, done=len(tasks) - len(todo)):
         if store is not None:
             store.put_object(keys[i], r)
@@ -517,11 +539,45 @@ def _task_key(task) -> str:
     return digest({"mixwet": __version__, "task": task})
 
 
+@dataclass(frozen=True)
+class _Started:
+    """A drop task handed out with the band start of its chain's neighbour (see
+    :func:`solve_tasks`); its result is stored under the task's own key."""
+
+    task: Any
+    band_start: Any
+
+
+def _chain_links(chains, n) -> list:
+    """Per task, the index of the previous task with the same label (None: none)."""
+    before = [None] * n
+    if chains is None:
+        return before
+    last = {}
+    for i, c in enumerate(chains):
+        if c is not None:
+            before[i] = last.get(c)
+            last[c] = i
+    return before
+
+
+def _band_start(result):
+    """The effective groove model's start a solved drop gives its neighbour, or None."""
+    if result is None or not getattr(result, "extra", None):
+        return None
+    from ..wetting.mesh.substrates.effective import BandStart
+
+    return BandStart.from_result(result)
+
+
 def _run_task(task):
     """One task; a failure comes back as a :class:`SolveFailure` value."""
     from ..wetting.inverse import contact_angle_from_footprint
     from ..wetting.solve import solve
 
+    extra = {}
+    if isinstance(task, _Started):
+        task, extra = task.task, {"band_start": task.band_start}
     try:
         if isinstance(task, di.FootprintTask) and task.grooved:
             return contact_angle_from_footprint(
@@ -535,7 +591,7 @@ def _run_task(task):
             return contact_angle_from_footprint(
                 volume=task.volume, surface_tension=task.surface_tension, diameter=task.diameter,
                 density=task.density, gravity=task.gravity, gamma_sv=task.gamma_sv, tol=task.tol)
-        return solve(task.scene, method=task.method, tol=task.tol)
+        return solve(task.scene, method=task.method, tol=task.tol, **extra)
     except ConvergenceError as e:
         return SolveFailure("not converged", str(e))
     except InputError as e:
@@ -585,9 +641,14 @@ def _solve_sides(ctx, sides: _Sides, o) -> dict:
     tasks = [_drop_tasks(ctx, inp, o, [i])[0] for _, i, inp in jobs]
     known = _inverse_drops(ctx, sides, o)
     todo = [t for t in tasks if t not in known]
+    # on grooves each side (and perturbation) is a chain in composition order: a drop's
+    # pinning-edge search starts at its neighbour's edge (a start, not an answer)
+    label = {t: key for t, (key, _, _) in zip(tasks, jobs, strict=True)} if ctx.grooved else {}
     got = dict(zip(todo, solve_tasks(todo, scheduler=o["scheduler"], workers=o["workers"],
                                      progress=o["progress"], desc=f"{ctx.system} drops",
-                                     store=o["store"]()), strict=True))
+                                     store=o["store"](),
+                                     chains=[label.get(t) for t in todo] if label else None),
+                   strict=True))
     solved = [known[t] if t in known else got[t] for t in tasks]
     out = {"ideal": [None] * n, "sim": [None] * n}
     for j in range(len(sides.sim_pert)):

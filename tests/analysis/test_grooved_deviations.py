@@ -199,3 +199,40 @@ def test_a_wicking_or_gap_footprint_is_a_result_value(monkeypatch, regime, kind)
                             diameter_parallel=0.02, substrate=substrate_geometry("grooved-polycarbonate"))
     r = _run_task(task)
     assert isinstance(r, di.SolveFailure) and r.kind == kind
+
+
+@pytest.mark.parametrize("scheduler", ["serial", "threads"])
+def test_chained_drops_start_from_their_neighbour_only(monkeypatch, tmp_path, scheduler):
+    # solve_tasks(chains=...): a drop is handed the band start of the previous drop of its
+    # chain when that one is solved (serial: always; threads: when done by then, else none),
+    # never of another chain; a stored result serves as a start too, and the start is not
+    # part of the checkpoint key. The solver is a stand-in recording what it was given.
+    import mixwet.wetting.solve as solve_mod
+    from mixwet.analysis.checkpoint import Checkpoint
+    from mixwet.analysis.deviations import DropTask, solve_tasks
+    from mixwet.wetting.mesh.substrates.effective import BandStart
+    from mixwet.wetting.result import spreads_result
+    from mixwet.wetting.scene import Scene
+
+    seen = {}
+
+    def fake(scene, method="auto", tol=None, band_start=None):
+        seen[float(scene.contact_angle)] = band_start
+        return spreads_result(scene).replace(
+            extra={"edge_stages": ((0, int(scene.contact_angle), -0.1),)})
+
+    monkeypatch.setattr(solve_mod, "solve", fake)
+    tasks = [DropTask(Scene(9e-9, 0.05, a), "auto", 1e-2) for a in (70.0, 71.0, 72.0, 80.0, 81.0)]
+    chains = ["ideal", "ideal", "ideal", "sim", "sim"]
+    store = Checkpoint.open(tmp_path / "c.sqlite", "test", {})
+    solve_tasks(tasks[:1], store=store, chains=chains[:1])     # the first drop is stored
+    assert seen == {70.0: None}
+    seen.clear()
+    out = solve_tasks(tasks, scheduler=scheduler, store=store, chains=chains)
+    assert len(out) == 5 and 70.0 not in seen           # not solved again
+    for angle, prev in ((71.0, 70), (72.0, 71), (81.0, 80)):
+        assert seen[angle] in (None, BandStart(((0, prev, -0.1),)))
+    assert seen[80.0] is None                             # first of its chain
+    if scheduler == "serial":
+        assert seen[71.0] == BandStart(((0, 70, -0.1),)) and seen[81.0] is not None
+    store.close()

@@ -1,0 +1,72 @@
+"""The effective groove model's pinning-edge decision: refined where the angle across limits
+it, and started at a neighbour's edge (a sweep's previous composition) without changing it.
+
+Scenes: two neighbouring simulated drops of the grooved main job (``mixwet deviations
+--system methanol-water --surface grooved``: 9 uL on the CD's grooves, theta_Y 77.59 and
+77.01 deg, gamma_lv 0.0650 and 0.0640 N/m), at its default tol 1e-2, in the Gibbs regime.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import mixwet.wetting.mesh.substrates.effective as effective
+from mixwet.scenes import substrate_geometry
+from mixwet.wetting.scene import Scene
+
+SUB = substrate_geometry("grooved-polycarbonate")
+TOL = 1e-2
+
+
+def _scene(theta, gamma):
+    return Scene(volume=9e-9, surface_tension=gamma, contact_angle=theta, density=990.0,
+                 gravity=9.80665, substrate=SUB)
+
+
+# ~35 s on the 2-core machine (three Gibbs-regime drops)
+@pytest.mark.slow
+def test_refined_edge_meets_tol_and_a_start_changes_only_the_path(monkeypatch):
+    calls = []
+    inner = effective._solve_band
+
+    def counted(*a, **kw):
+        calls.append(kw.get("rings"))
+        return inner(*a, **kw)
+
+    monkeypatch.setattr(effective, "_solve_band", counted)
+    a = effective.solve_grooved_effective(_scene(77.5878, 0.06500), TOL)
+    calls.clear()
+    cold = effective.solve_grooved_effective(_scene(77.0086, 0.06400), TOL)
+    n_cold = len(calls)
+    calls.clear()
+    warm = effective.solve_grooved_effective(_scene(77.0086, 0.06400), TOL,
+                                             start=effective.BandStart.from_result(a))
+    n_warm = len(calls)
+    for r in (a, cold):
+        e = r.extra
+        # on 10/20/40 rings the angle across is known to ~2.7 deg, 0.12 deg per edge: the
+        # edge is uncertain by ~22 edges (3 % > tol); the doubled set decides it
+        assert e["pinning"] == "Gibbs limit" and [s[0] for s in e["edge_stages"]] == [0, 40]
+        assert r.converged and r.error_estimate <= TOL
+        assert r.error_estimate == pytest.approx(e["mesh_error_estimate"]
+                                                 + e["band_edge"]["estimate"], rel=1e-12)
+        assert e["levels"] == [20, 40, 80]
+    # the start changes which edges are solved, not the answer: the same crossing, the same
+    # solves at it, so the same numbers to the last bit
+    for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
+              "contact_angle_perpendicular", "error_estimate"):
+        assert getattr(warm, k) == getattr(cold, k)
+    assert warm.extra["edge_stages"] == cold.extra["edge_stages"]
+    assert n_warm < n_cold
+
+
+def test_band_start_reads_only_searched_bands():
+    from mixwet.wetting.result import spreads_result
+
+    r = spreads_result(_scene(70.0, 0.05))
+    assert effective.BandStart.from_result(r) is None
+    r = r.replace(extra={"edge_stages": ()})                 # as deposited: no search
+    assert effective.BandStart.from_result(r) is None
+    r = r.replace(extra={"edge_stages": ((0, 647, -0.12), (40, 643, -0.124))})
+    st = effective.BandStart.from_result(r)
+    assert st.at(0) == (647, -0.12) and st.at(40) == (643, -0.124) and st.at(80) is None
