@@ -51,6 +51,16 @@ def main(argv=None) -> int:
             calls["s"] += time.perf_counter() - t
 
     solve_mod.solve = counted
+    import mixwet.wetting.mesh.substrates.effective as effective
+
+    bands = {"n": 0}
+    band_orig = effective._solve_band
+
+    def band_counted(*args, **kw):   # the effective model's band solves (each a level set)
+        bands["n"] += 1
+        return band_orig(*args, **kw)
+
+    effective._solve_band = band_counted
     prof = None
     if a.profile:
         import cProfile
@@ -65,10 +75,12 @@ def main(argv=None) -> int:
         prof.disable()
         prof.dump_stats(a.profile)
     solve_mod.solve = orig
+    effective._solve_band = band_orig
     t = run.table
     print(f"synthetic set: {len(m)} compositions, made in {t_make:.1f} s (not timed)")
     print(f"grooved grid inverse + deviations: {wall:.1f} s wall, {calls['n']} mesh solves "
-          f"({calls['s']:.1f} s in solve), tol {run.meta['tol']:g}")
+          f"({calls['s']:.1f} s in solve; {bands['n']} effective-model band solves), "
+          f"tol {run.meta['tol']:g}")
     print("flagged:", t.loc[t["flag"], "percent"].tolist(), "planted: [21, 90]")
     print("regimes:", sorted(set(t["regime"])))
     print("unconverged:", run.meta["n_unconverged"])

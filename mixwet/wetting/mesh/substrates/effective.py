@@ -286,9 +286,10 @@ class BandStart:
     run to tol), the edge index j of its answer (band half-width j pitch + the edge offset)
     and the angle across per edge there [deg] (negative). Read from a result by
     :meth:`from_result`. The edge search answers the smallest edge whose angle across is at
-    most the limit; a start only changes which edges it solves on the way (and whether the
-    coarse probes that locate a first start are needed), so a sweep that passes the previous
-    composition's start gets the answers of one that does not.
+    most the limit; a start only changes which edges it solves on the way, so a sweep that
+    passes the previous composition's start gets the answers of one that does not. Only the
+    refined stages use it (:func:`solve_grooved_effective`): their start is this drop's
+    previous-stage edge moved as the neighbour's answer moved between the same stages.
 
     Examples
     --------
@@ -330,8 +331,8 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
     The driver of this model: every solve is a band problem (:func:`band_problem`) solved
     by the level loop (:func:`..levels.solve_problem`); ``rings``, ``extrapolate``, ``gtol``
     and ``maxiter`` as :func:`..solver.solve_mesh`. ``start`` (:class:`BandStart`, e.g. of
-    the previous composition in a sweep) starts the edge search at a neighbour's edge instead
-    of the coarse probes' root; the regime probes are solved either way. Returns the
+    the previous composition in a sweep) starts the refined stages of the edge search where
+    the neighbour's moved (the first stage always starts at the coarse probes' root). Returns the
     DropResult of the chosen band with ``extra`` holding the band half-width, the Wenzel
     angle and beta, and ``edge_stages`` (the :class:`BandStart` of this drop).
     """
@@ -366,7 +367,6 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             "grooves='explicit')", 0, 0.25 * sub.pitch / a_w,
             {"scene": scene})
     coarse = []     # (b, f) of the coarse regula falsi probes: a slope for the edge search
-    hinted = None   # (edge, slope) of the start's first stage, when it replaces the coarse root
     # theta_perp falls as the band widens; at b = 1.05 a_W the band does not bind
     hi = 1.05 * a_w
     f_hi = theta_perp(hi, 1e-3, rings=16)[0] - lim
@@ -412,11 +412,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             th_y = float(scene.contact_angle)
             b_star = cap_radius(float(scene.volume), th_y) * math.sin(math.radians(th_y))
         b_star = b_star if deposited else None
-        hinted = None if deposited or start is None else start.at(0)
-        if hinted is not None:   # a neighbour's edge replaces the coarse root as the start
-            b_star = hinted[0] * sub.pitch + (
-                sub.pitch / 4 if sub.profile == "sinusoidal" else sub.ridge_width / 2)
-        for it in range(0 if deposited or hinted else 40):  # noqa: B007  (regula falsi (Illinois) in b)
+        for it in range(0 if deposited else 40):  # noqa: B007  (regula falsi (Illinois) in b)
             b_new = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             try:
                 f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
@@ -468,9 +464,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         # slope per edge of the two coarse probes nearest the coarse root (a first step)
         near = sorted(coarse, key=lambda bf: abs(bf[0] - b_star))[:2]
         slope = None
-        if hinted is not None:
-            slope = hinted[1]
-        elif len(near) == 2 and near[0][0] != near[1][0]:
+        if len(near) == 2 and near[0][0] != near[1][0]:
             slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
         j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene,
                                     slope if slope is not None and slope < 0 else None)
@@ -486,8 +480,10 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             if n_next is None:
                 break
             slope_j = edges[j][0] - edges[j - 1][0]
-            # start: this edge, or the neighbour's answer at n_next shifted as the previous
-            # stage's answer moved against the neighbour's
+            # start: this edge, or this edge moved as the neighbour's answer moved between
+            # the same two stages (the first stage always starts at the coarse root: a
+            # neighbour's edge far from this drop's made the search solve edges far from the
+            # answer, whose scatter failed its monotonicity check)
             j_start, prev = j, None if start is None else start.at(stages[-1][0])
             nxt = None if start is None else start.at(n_next)
             if prev is not None and nxt is not None:
