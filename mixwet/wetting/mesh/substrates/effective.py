@@ -606,8 +606,9 @@ def band_edge_error(at_hi, at_lo, lim) -> dict:
 
 
 
-# finest middle ring count of the edge decision's level sets (its finest level: 2 x this)
-_EDGE_MAX_RINGS = 80
+# finest middle ring count of the edge decision's level sets (their finest level: 2 x this;
+# a 160-ring level costs minutes: measured 231 s for one refined stage that then failed)
+_EDGE_MAX_RINGS = 40
 
 
 def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
@@ -617,8 +618,9 @@ def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
     solve misses ``tol`` [-]: the rings are doubled if, under the raw angle's first order
     (the finest level difference d12 halves, the angle error of :func:`_angle_error` becomes
     1.25 |d12| / 2) and the outputs' h^2 (the mesh estimate / 4), the doubled set is
-    predicted to meet ``tol``; never beyond _EDGE_MAX_RINGS. A prediction only decides
-    whether to try: the answer's estimate is the one measured on the doubled set.
+    predicted to meet ``tol``; never beyond a middle ring count of _EDGE_MAX_RINGS. A
+    prediction only decides whether to try: the answer's estimate is the one measured on the
+    doubled set.
     """
     (th_hi, r_hi), (th_lo, r_lo) = at_hi, at_lo
     mesh = float(r_hi.error_estimate)
