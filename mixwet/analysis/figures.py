@@ -237,6 +237,46 @@ def fig_energy_area(run):
     return fig
 
 
+def _display_mesh(V, F, cells: int = 40):
+    """A coarser copy of the triangulated surface (V (N, 3), F (M, 3)) for a thumbnail:
+    vertices clustered on a grid of ``cells`` cells along the longest extent and merged
+    into their mean, the contact line's vertices kept, triangles that collapse dropped
+    (vertex clustering; the solver's finest mesh has up to ~10^5 triangles, a 3-inch panel
+    shows a few thousand).
+
+    Examples
+    --------
+    A flat 41 x 41 grid of 3200 triangles on a 5-cell grid: the 160 boundary vertices stay,
+    the 1521 inside merge into 25 cells.
+
+    >>> g = np.linspace(0.0, 1.0, 41)
+    >>> V = np.stack([*np.meshgrid(g, g, indexing="ij"), np.zeros((41, 41))], -1).reshape(-1, 3)
+    >>> i = (np.arange(40)[:, None] * 41 + np.arange(40)).ravel()
+    >>> F = np.concatenate([np.stack([i, i + 41, i + 1], 1), np.stack([i + 1, i + 41, i + 42], 1)])
+    >>> Vc, Fc = _display_mesh(V, F, cells=5)
+    >>> len(F), len(Vc), len(Fc) < 600
+    (3200, 185, True)
+    """
+    lo = V.min(0)
+    h = max(float(np.ptp(V, 0).max()), 1e-300) / cells
+    key = np.floor((V - lo) / h).astype(np.int64)
+    # the contact line (edges of one triangle) stays as it is: its vertices get own cells
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), 1)
+    e, ne = np.unique(E, axis=0, return_counts=True)
+    line = np.unique(e[ne == 1])
+    key[line] = -1 - np.stack([line, line, line], 1)
+    _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    inv = inv.ravel()
+    Vc = np.zeros((len(cnt), 3))
+    np.add.at(Vc, inv, V)
+    Vc /= cnt[:, None]
+    Fc = inv[F]
+    keep = (Fc[:, 0] != Fc[:, 1]) & (Fc[:, 1] != Fc[:, 2]) & (Fc[:, 0] != Fc[:, 2])
+    Fc = Fc[keep]
+    _, first = np.unique(np.sort(Fc, 1), axis=0, return_index=True)
+    return Vc, Fc[np.sort(first)]
+
+
 def fig_drop_profiles(run, percents=None, side: str = "sim"):
     """Drop shapes across concentrations: axisymmetric profiles stacked from the top (as the
     seed's Figs. 4, 10, 11), or, for mesh results, a 3-D view of each drop.
@@ -277,10 +317,10 @@ def fig_drop_profiles(run, percents=None, side: str = "sim"):
                 ax.text2D(0.5, 0.5, f"{pc[i]:g} %: {why}", ha="center", va="center",
                           transform=ax.transAxes, fontsize=8)
                 continue
-            V, F = r.mesh
-            V = np.asarray(V) * 1e3
-            ax.plot_trisurf(V[:, 0], V[:, 1], V[:, 2], triangles=np.asarray(F), cmap="viridis",
-                            lw=0, antialiased=True)
+            V, F = _display_mesh(np.asarray(r.mesh[0]) * 1e3, np.asarray(r.mesh[1]))
+            # rasterised: a vector path per triangle made the SVG of 12 drops 66 MB (93 s)
+            ax.plot_trisurf(V[:, 0], V[:, 1], V[:, 2], triangles=F, cmap="viridis",
+                            lw=0, antialiased=True, rasterized=True)
             ax.set_title(f"{pc[i]:g} %", fontsize=8)
             ax.set_box_aspect((np.ptp(V[:, 0]), np.ptp(V[:, 1]), max(np.ptp(V[:, 2]), 1e-9)))
             ax.set_axis_off()
