@@ -62,11 +62,19 @@ _LAW_B = np.array([[0.0082, 0.00689, 0.0131],
                    [0.334, 0.245, 0.0291],
                    [0.382, 0.413, 0.182],
                    [0.772, 0.273, 0.588]])
-# the plan aims at tol / _PLAN_MARGIN (the law is a fit: a plan that misses re-plans).
-# Vertices solved over tol 1e-3 and 1e-4 on the calibration grid (30 scenes) and the
-# held-out one (12): margin 1.5 1.08e6 and 1.87e5 (1 miss), 1.25 0.96e6 and 1.64e5
-# (7 misses), 1.0 0.87e6 and 2.18e5 (19 misses)
+# the plan aims at tol / margin (the law is a fit: a plan that misses re-plans). Up to
+# n1 = 24: vertices solved over tol 1e-3 and 1e-4 on the calibration grid (30 scenes) and
+# the held-out one (12): margin 1.5 1.08e6 and 1.87e5 (1 miss), 1.25 0.96e6 and 1.64e5
+# (7 misses), 1.0 0.87e6 and 2.18e5 (19 misses). Beyond, the law (fitted on n1 <= 32)
+# under-predicts the estimate by 1.07-1.39 at n1 = 32 and 1.03-1.67 at 48 (theta 30, 60,
+# 90 deg, Bo 0 and 1), where a miss re-solves levels of 10^4-10^5 vertices
 _PLAN_MARGIN = 1.25
+_PLAN_MARGIN_BEYOND = 1.6
+_PLAN_MARGIN_RINGS = 24
+
+
+def _margin(n: int) -> float:
+    return _PLAN_MARGIN if n <= _PLAN_MARGIN_RINGS else _PLAN_MARGIN_BEYOND
 _MIN_PLAN_RINGS = 4
 
 
@@ -121,7 +129,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> 
     """Middle ring count n1 (even) of the first try for a requested tolerance.
 
     ``law`` "flat": the smallest n1 >= 4 whose predicted estimate (:func:`predicted_estimate`)
-    is below tol / 1.25. "uncalibrated" (stripes, grooves): the old h^2 law with its 20-ring
+    is below tol / 1.25 (tol / 1.6 beyond 24 rings). "uncalibrated" (stripes, grooves): the old h^2 law with its 20-ring
     floor (:func:`rings_for_tol`).
 
     Parameters
@@ -138,11 +146,11 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> 
     Examples
     --------
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
-    (8, 18, 48)
+    (8, 18, 54)
     """
     if law != "flat":
         return rings_for_tol(tol)
-    return _first_even(lambda n: predicted_estimate(n, theta_deg, bond), tol / _PLAN_MARGIN,
+    return _first_even(lambda n: _margin(n) * predicted_estimate(n, theta_deg, bond), tol,
                        _MIN_PLAN_RINGS, 128)
 
 
@@ -151,7 +159,7 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     """Middle ring count of the next try when the estimate ``err`` [-] missed ``tol`` [-].
 
     With the scene and the "flat" law: the calibrated law scaled to the measured estimate,
-    err / E_law(n1), is solved for tol / 1.25. Otherwise (stripes, grooves): the slowest outputs fall
+    err / E_law(n1), is solved for tol / 1.25 (1.6 beyond 24 rings). Otherwise (stripes, grooves): the slowest outputs fall
     as h^2, aim there with 15 % margin. Never more than doubling (a coarse estimate may be
     pre-asymptotic and far too large), at least n1 + 2.
 
@@ -166,8 +174,8 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     if theta_deg is None or law != "flat":
         return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
     scale = err / predicted_estimate(n1, theta_deg, bond)
-    return _first_even(lambda n: scale * predicted_estimate(n, theta_deg, bond),
-                       tol / _PLAN_MARGIN, n1 + 2, hi)
+    return _first_even(lambda n: _margin(n) * scale * predicted_estimate(n, theta_deg, bond),
+                       tol, n1 + 2, hi)
 
 
 def observed_orders(raw):
