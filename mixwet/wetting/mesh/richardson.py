@@ -215,8 +215,8 @@ def check_asymptotic(keys, best, raw, err, levels, scene):
 # worst case stays at the GCI's, 0.78; on the held-out grid (30, 60, 90 deg, Bo 0, 1, 1.59)
 # median 0.32 (0.26), worst 0.54 (0.54). At small n1 the GCI overstates the error most: the
 # coarsest level n1/2 is pre-asymptotic, most of all for the apex height.
-_CAL_INT = (0.25, 0.3, 3.0 / 7.0)
-_CAL_HEIGHT = (0.15, 0.7, 1.0)
+_CAL_INT = (0.25, 0.3)
+_CAL_HEIGHT = (0.15, 0.7)
 
 
 def calibrated_coefficients(keys, n1: int) -> np.ndarray:
@@ -229,8 +229,9 @@ def calibrated_coefficients(keys, n1: int) -> np.ndarray:
     [0.6431, 0.3078]
     """
     n = float(n1)
-    ci = min(_CAL_INT[2], _CAL_INT[0] * (n / 4.0) ** _CAL_INT[1])
-    ch = min(_CAL_HEIGHT[2], _CAL_HEIGHT[0] * n ** _CAL_HEIGHT[1])
+    # capped at the GCI's coefficients, Fs / (2^p - 1) with p = 3 and 2
+    ci = min(_GCI_FS / 7.0, _CAL_INT[0] * (n / 4.0) ** _CAL_INT[1])
+    ch = min(_GCI_FS / 3.0, _CAL_HEIGHT[0] * n ** _CAL_HEIGHT[1])
     return np.array([ch if k == "height" else ci for k in keys])
 
 
@@ -274,10 +275,10 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
         # above ~100 deg: not self-similar, measured up to 3.4x the p = 3 estimate at
         # theta = 150, Bo = 5). Outside the asymptotic range see _not_asymptotic.
         hexa = all(sol.get("hex", True) for sol in sols)
-        p = np.array([2.0 if (k == "height" or not hexa) else 3.0 for k in keys])
         if calibrated and hexa:
             err_vec = calibrated_coefficients(keys, levels[1]) * np.abs(best - rich(0, 1))
         else:
+            p = np.array([2.0 if (k == "height" or not hexa) else 3.0 for k in keys])
             err_vec = _GCI_FS * np.abs(best - rich(0, 1)) / (2.0 ** p - 1.0)
         err_vec = np.maximum(err_vec, _not_asymptotic(raw, keys))
         A = np.stack([np.ones(3), h, h * h], 1)
