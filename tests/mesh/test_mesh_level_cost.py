@@ -1,6 +1,6 @@
 """The fast paths of one mesh level against the definitions they replace: all rings stitched
-at once, the volume projection as the root of its cubic, the dense LAPACK and reordered
-sparse KKT factorisations, the converged iterate's parts and the one-pass mesh quality."""
+at once, the volume projection as the root of its cubic, the KKT factorisations (QDLDL's
+L D L^T and the pivoted LU fallbacks), the converged iterate's parts and the one-pass mesh quality."""
 
 import numpy as np
 import pytest
@@ -49,45 +49,68 @@ def test_cubic_projection_is_the_secant_root(bond):
         assert np.abs(a - b).max() <= 1e-12 * (1.0 + np.abs(s).max())
 
 
-def test_dense_kkt_lu_solves_the_kkt_system():
-    # LAPACK getrf/getrs called directly against numpy's dense solve of the same matrix
-    prob, _ = _problem(4)
+def _kkt_dense_reference(H, gV, shift=0.0):
+    n = H.N
+    K = np.zeros((n + 1, n + 1))
+    K[:n, :n] = H.toarray() + shift * np.eye(n)
+    K[:n, n] = K[n, :n] = gV
+    return K
+
+
+@pytest.mark.parametrize("rings", [4, 12])
+def test_pivoted_kkt_lu_solves_the_kkt_system(monkeypatch, rings):
+    # the fallback factorisations (LAPACK getrf/getrs below _DENSE_N unknowns, SuperLU
+    # above) against numpy's dense solve of the same matrix
+    monkeypatch.setattr(nw, "_USE_LDL", False)
+    prob, _ = _problem(rings)
     E, g, V, gV, hess = prob.evaluate_lazy(prob.project_volume(np.zeros(prob.N)))
     H = hess(1.3)
     lu, n = nw._kkt_solve(H, gV)
-    assert n < nw._DENSE_N
-    K = np.zeros((n + 1, n + 1))
-    K[:n, :n] = H.toarray()
-    K[:n, n] = K[n, :n] = gV
+    assert (n < nw._DENSE_N) == (rings == 4)
+    K = _kkt_dense_reference(H, gV)
     b = np.random.default_rng(0).normal(size=n + 1)
     x = lu.solve(b)
     assert np.allclose(x, np.linalg.solve(K, b), rtol=0, atol=1e-11 * np.abs(x).max())
 
 
-def test_sparse_kkt_reuses_its_column_order():
-    # the second factorisation of a pattern runs SuperLU on the matrix with its columns in
-    # the first one's order: the same factors (measured bitwise equal solutions), here to
-    # round-off, and the residual of the KKT system at round-off
-    from scipy.sparse import coo_matrix
+@pytest.mark.parametrize("rings", [4, 12, 24])
+def test_ldl_refactorisation_solves_the_kkt_system(rings):
+    # QDLDL on the upper triangle, then refactorised in place with other values (a shift,
+    # another pressure): each solve against numpy's dense solve of its own matrix, and the
+    # refactorised solver gives a fresh solver's solution bit for bit
+    prob, _ = _problem(rings)
+    E, g, V, gV, hess = prob.evaluate_lazy(prob.project_volume(np.zeros(prob.N)))
+    nw._LDL.clear()
+    b = np.random.default_rng(1).normal(size=prob.N + 1)
+    xs = []
+    for p, shift in ((1.3, 0.0), (1.7, 1e-3)):
+        H = hess(p)
+        f, n = nw._kkt_solve(H, gV, shift)
+        x = f.solve(b)
+        K = _kkt_dense_reference(H, gV, shift)
+        assert np.allclose(x, np.linalg.solve(K, b), rtol=0, atol=1e-10 * np.abs(x).max())
+        xs.append(x)
+    assert len(nw._LDL) == 1          # one pattern: the second was a refactorisation
+    nw._LDL.clear()
+    fresh, _ = nw._kkt_solve(H, gV, 1e-3)
+    assert np.array_equal(fresh.solve(b), xs[-1])
 
+
+def test_ldl_zero_pivot_falls_back_to_the_pivoted_lu(monkeypatch):
+    # an unpivoted L D L^T that meets a zero pivot is replaced by the pivoted LU of the
+    # same matrix, which still solves it
     prob, _ = _problem(12)
     E, g, V, gV, hess = prob.evaluate_lazy(prob.project_volume(np.zeros(prob.N)))
     H = hess(1.3)
-    assert H.N >= nw._DENSE_N
-    nw._PATTERN.clear()
-    prob._pattern.clear()
-    lu0, n = nw._kkt_solve(H, gV)
-    assert nw._kkt_pattern(H).order is not None
-    lu1, _ = nw._kkt_solve(H, gV)
-    assert isinstance(lu1, nw._Permuted)
-    b = np.random.default_rng(1).normal(size=n + 1)
-    x0, x1 = lu0.solve(b), lu1.solve(b)
-    assert np.abs(x1 - x0).max() <= 1e-12 * np.abs(x0).max()
-    idx = np.arange(n)
-    K = coo_matrix((np.concatenate([H.data, gV, gV]),
-                    (np.concatenate([H.rows, idx, np.full(n, n)]),
-                     np.concatenate([H.cols, np.full(n, n), idx]))), shape=(n + 1, n + 1))
-    assert np.abs(K @ x1 - b).max() <= 1e-10 * np.abs(b).max() * max(1.0, np.abs(x1).max())
+
+    def zero_pivot(pat, vals):
+        raise RuntimeError("Input matrix is not quasi-definite")
+    monkeypatch.setattr(nw, "_ldl", zero_pivot)
+    lu, n = nw._kkt_solve(H, gV)
+    b = np.random.default_rng(2).normal(size=n + 1)
+    x = lu.solve(b)
+    assert np.allclose(x, np.linalg.solve(_kkt_dense_reference(H, gV), b), rtol=0,
+                       atol=1e-11 * np.abs(x).max())
 
 
 @pytest.mark.parametrize("bond", [0.0, 1.3])

@@ -6,10 +6,10 @@ Unknowns: one scalar s_i per vertex, X = X0 + s D (fixed unit directions D, see
     E(s) = A_lv + c * int z dV + E_wall,     subject to  V(s) = V0,
 
 with c = rho g V^(2/3) / gamma_lv (the Bond number). Newton steps solve the bordered KKT
-system [[H_E - p H_V, gV], [gV^T, 0]] (dense LAPACK LU below 160 unknowns, else scipy's
-SuperLU, whose column order is computed once per sparsity pattern and reused; once the
-residual is below 1e-3 the last factorisation is reused for chord steps while they contract
-by 10x or more); every trial point is projected back to the exact volume (the root of the
+system [[H_E - p H_V, gV], [gV^T, 0]] (an L D L^T factorisation by QDLDL, its AMD order
+computed once per problem and sparsity pattern; a pivoted LU where it meets a zero pivot;
+once the residual is below 1e-3 the last factorisation is reused for chord steps while they
+contract by 10x or more); every trial point is projected back to the exact volume (the root of the
 cubic V(s + beta d), or secant steps on grooves); a backtracking line search on E (on the
 volume manifold) guards the step, with a Levenberg shift and a projected-gradient step as
 fallbacks.
@@ -524,74 +524,96 @@ def _kkt_pattern(H):
 
 
 def _kkt_solve(H, g, shift=0.0):
-    """LU of the bordered KKT matrix [[H + shift I, g], [g^T, 0]].
+    """Factors of the bordered KKT matrix [[H + shift I, g], [g^T, 0]] (an object with
+    ``solve``) and n.
 
-    The CSC pattern of a triplet layout is computed once per topology, so each Newton
-    step only sums the triplet values into place (np.bincount) instead of sorting them
-    again.
+    The matrix is symmetric: its upper triangle is factorised as L D L^T by QDLDL (AMD
+    order, computed once per problem and sparsity pattern, then numeric refactorisations
+    only). QDLDL does not pivot, so a zero pivot (RuntimeError) falls back to a pivoted
+    LU of the same matrix (dense LAPACK below _DENSE_N unknowns, else SuperLU); the
+    fallback raises RuntimeError only if the matrix is singular.
     """
     n = H.N
+    pat = _kkt_pattern(H)
+    vals = np.concatenate([H.data, g, g, np.full(n, shift)])
+    if _USE_LDL:
+        try:
+            return _ldl(pat, vals), n
+        except RuntimeError:
+            pass
     if n < _DENSE_N:
         return _kkt_dense(H, g, shift), n
     from scipy.sparse import csc_matrix
     from scipy.sparse.linalg import splu
 
-    pat = _kkt_pattern(H)
-    vals = np.concatenate([H.data, g, g, np.full(n, shift)])
-    if pat.order is not None:
-        # the column order of this pattern is known: factorise the matrix with its columns
-        # already in that order (same factors, without COLAMD's analysis)
-        data = np.bincount(pat.pinv, weights=vals, minlength=pat.nnz)
-        K = csc_matrix((data, pat.pindices, pat.pindptr), shape=(n + 1, n + 1))
-        return _Permuted(splu(K, permc_spec="NATURAL", relax=1, panel_size=1), pat.order), n
     data = np.bincount(pat.inv, weights=vals, minlength=pat.nnz)
     K = csc_matrix((data, pat.indices, pat.indptr), shape=(n + 1, n + 1))
-    lu = splu(K, **_SPLU_OPTS)
-    pat.learn_order(lu.perm_c)
-    return lu, n
+    return splu(K, **_SPLU_OPTS), n
+
+
+# QDLDL solvers (with their matrices) per KKT pattern and thread: the AMD order and the
+# symbolic factorisation of a topology are computed once per process
+_LDL: dict = {}
+
+
+def _ldl(pat, vals):
+    """QDLDL factors of the KKT matrix whose triplet values are ``vals``, refactorised in
+    place in the solver kept for this pattern and thread (a minimiser only ever uses its
+    latest factorisation, and one thread runs one minimiser at a time)."""
+    import threading
+
+    up = pat.upper()
+    data = np.bincount(up.inv, weights=vals[up.take], minlength=up.nnz)
+    key = (id(pat), threading.get_ident())
+    hit = _LDL.get(key)
+    if hit is None or hit[0] is not pat:
+        import qdldl
+        from scipy.sparse import csc_matrix
+
+        K = csc_matrix((data, up.indices, up.indptr), shape=(pat.size, pat.size))
+        _LDL.pop(key, None)
+        f = qdldl.Solver(K, upper=True)
+        if len(_LDL) > 64:
+            _LDL.clear()
+        _LDL[key] = (pat, K, f)
+        return f
+    _, K, f = hit
+    K.data[:] = data
+    try:
+        f.update(K, upper=True)
+    except RuntimeError:
+        del _LDL[key]
+        raise
+    return f
 
 
 class _KKTPattern:
     """CSC pattern of one KKT triplet layout: ``inv`` sums the triplet values into the
-    ``nnz`` entries of (``indices``, ``indptr``). After the first factorisation it also
-    holds that factorisation's final column order (COLAMD's ordering, post-ordered by
-    SuperLU; it depends on the pattern only) and the pattern with its columns permuted
-    so (``pinv``, ``pindices``, ``pindptr``): SuperLU with the natural ordering on that
-    matrix computes the same factors (measured: identical row pivots and bitwise equal
-    solutions at N = 331, 1261, 4921) without repeating the ordering, ~30 % of a
-    factorisation at N = 1261."""
+    ``nnz`` entries of (``indices``, ``indptr``), a ``size`` x ``size`` matrix;
+    :meth:`upper` is the same for its upper triangle (what QDLDL reads)."""
 
-    __slots__ = ("inv", "nnz", "indices", "indptr", "order", "pinv", "pindices", "pindptr")
+    __slots__ = ("inv", "nnz", "indices", "indptr", "size", "_upper", "take")
 
     def __init__(self, inv, nnz, indices, indptr):
         self.inv, self.nnz, self.indices, self.indptr = inv, nnz, indices, indptr
-        self.order = self.pinv = self.pindices = self.pindptr = None
+        self.size = len(indptr) - 1
+        self._upper = self.take = None
 
-    def learn_order(self, perm_c):
-        """Store the column order of a factorisation whose ``perm_c`` is given (column j
-        of the permuted matrix is column order[j] of the original)."""
-        order = np.argsort(perm_c)
-        lengths = np.diff(self.indptr)[order]
-        pindptr = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
-        # entries of the permuted matrix, in the original's entry numbering
-        src = np.repeat(self.indptr[order] - pindptr[:-1], lengths) + np.arange(self.nnz)
-        pos = np.empty(self.nnz, np.int64)
-        pos[src] = np.arange(self.nnz)
-        self.pinv, self.pindices, self.pindptr = pos[self.inv], self.indices[src], pindptr
-        self.order = order
-
-
-class _Permuted:
-    """``solve`` of the KKT matrix K from the factors of K[:, order]."""
-
-    def __init__(self, lu, order):
-        self._lu, self._order = lu, order
-
-    def solve(self, b):
-        y = self._lu.solve(b)
-        x = np.empty_like(y)
-        x[self._order] = y
-        return x
+    def upper(self):
+        """The pattern of the upper triangle; its ``take`` lists the triplets it sums (the
+        others are the mirrored lower ones)."""
+        if self._upper is None:
+            cols = np.repeat(np.arange(self.size), np.diff(self.indptr))
+            keep = self.indices <= cols
+            emap = np.cumsum(keep) - 1
+            take = np.flatnonzero(keep[self.inv])
+            indptr = np.zeros(self.size + 1, np.int32)
+            np.cumsum(np.bincount(cols[keep], minlength=self.size), out=indptr[1:])
+            up = _KKTPattern(emap[self.inv[take]], int(keep.sum()),
+                             self.indices[keep], indptr)
+            up.take = take
+            self._upper = up
+        return self._upper
 
 
 # Below this many unknowns the KKT matrix is factorised dense (LAPACK getrf): measured
@@ -636,13 +658,15 @@ def _kkt_dense(H, g, shift):
     return _DenseLU(K)
 
 
-# COLAMD as before, without supernode relaxation / panels: 1.3-1.5x faster factorisations
-# on the ring meshes' KKT matrices (measured N = 217 .. 12481; residual ||K x - b|| stays
-# ~1e-13 to 1e-12). A symmetric minimum-degree ordering (MMD_AT_PLUS_A, SymmetricMode) was
-# faster still at large N, but its different pivoting changed which band-search probes of
-# the effective groove model converge (tests/mesh/test_mesh_substrates.py, CD-R narrow
-# bands), so it is not used.
+# The pivoted fallback: COLAMD without supernode relaxation / panels (1.3-1.5x faster than
+# SuperLU's defaults on these KKT matrices, N = 217 .. 12481)
 _SPLU_OPTS = dict(permc_spec="COLAMD", relax=1, panel_size=1)
+# L D L^T by QDLDL first (False: the pivoted LU only, for cross-checks). Its numeric
+# refactorisation against SuperLU's on the flat drop's KKT matrices: 0.23 vs 1.8 ms at
+# N = 818, 0.61 vs 8.9 ms at 1802, 6.0 vs 23 ms at 7058, 66 vs 258 ms at 35318
+# (the dense LU below 160 unknowns: 0.01 vs 0.04 ms at N = 62); no BLAS, so its rounding is
+# the same on every CPU
+_USE_LDL = True
 
 
 def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
