@@ -116,11 +116,14 @@ def _min_angle(X, T):
     """(M,) smallest interior angle [rad] of every triangle. With e_k the edge opposite
     corner k, the angle at k is atan2(2A, -e_{k+1} . e_{k+2}) (2A = |e_1 x e_2|, the same
     at every corner), smallest where the dot product is largest: one atan2 per triangle."""
-    P = X[T]
-    e = P[:, [1, 2, 0]] - P[:, [2, 0, 1]]
-    dots = -np.einsum("mkj,mkj->mk", e[:, [1, 2, 0]], e[:, [2, 0, 1]])
-    cr = cross(e[:, 1], e[:, 2])
-    return np.arctan2(np.sqrt(np.add.reduce(cr * cr, axis=-1)), dots.max(1))
+    P0, P1, P2 = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
+    e0, e1, e2 = P1 - P2, P2 - P0, P0 - P1
+
+    def dot(u, v):
+        return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1] + u[:, 2] * v[:, 2]
+    dots = np.maximum(np.maximum(-dot(e1, e2), -dot(e2, e0)), -dot(e0, e1))
+    cr = cross(e1, e2)
+    return np.arctan2(np.sqrt(np.add.reduce(cr * cr, axis=-1)), dots)
 
 
 def triangle_min_angle_deg(X: np.ndarray, T: np.ndarray) -> np.ndarray:
@@ -174,6 +177,10 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
     M = len(T)
     gain = np.radians(gain_deg)
     flips = 0
+    # only edges of triangles changed by the last sweep (or of pairs refused because their
+    # new edge existed) can have become flippable: the others were judged on the same two
+    # triangles already, so each sweep after the first looks at a few edges only
+    dirty = np.ones(M, bool)
     for _ in range(max_sweeps):
         # directed half-edges (i -> j) with their triangle and the opposite corner
         i = T.ravel()
@@ -190,15 +197,17 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         twin = order[pos]
         has = key[twin] == rkey
         e = np.nonzero(has & (i < j))[0]          # each interior edge once
+        e = e[dirty[t[e]] | dirty[t[twin[e]]]]
         if len(e) == 0:
             break
         f = twin[e]
         a, b, c, d = i[e], j[e], o[e], o[f]
         t1, t2 = t[e], t[f]
         # the pair's triangles are rows of T up to rotation, and an angle does not depend on
-        # where the corner list starts: each triangle's min angle once, not once per edge
-        amin = _min_angle(X, T)
-        old = np.minimum(amin[t1], amin[t2])
+        # where the corner list starts
+        amin = _min_angle(X, T) if len(e) > M // 2 else None
+        old = (np.minimum(amin[t1], amin[t2]) if amin is not None else
+               np.minimum(_min_angle(X, T[t1]), _min_angle(X, T[t2])))
         n1 = np.stack([a, d, c], 1)
         n2 = np.stack([d, b, c], 1)
         new = np.minimum(_min_angle(X, n1), _min_angle(X, n2))
@@ -211,6 +220,7 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         # sorted half-edge keys, for the candidates only
         cand = np.nonzero(ok)[0]
         cd = _has_key(skey, c[cand] * N + d[cand]) | _has_key(skey, d[cand] * N + c[cand])
+        refused = cand[cd]
         cand = cand[~cd]
         if len(cand) == 0:
             break
@@ -226,4 +236,6 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         T[t1[take]] = n1[take]
         T[t2[take]] = n2[take]
         flips += len(take)
+        dirty = used
+        dirty[t1[refused]] = dirty[t2[refused]] = True
     return T, flips
