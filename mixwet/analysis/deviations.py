@@ -212,7 +212,10 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
         Anomaly threshold of the smooth-fit test in standard deviations [-]; default 3.
     scheduler : str or dask.distributed.Client
         ``"serial"`` (default), ``"local"``, ``"threads"`` or a Dask address / Client, see
-        :func:`mixwet.analysis.sweep.parallel_map`.
+        :func:`mixwet.analysis.sweep.parallel_map`; ``"auto"`` (the CLI's default): a local
+        process pool on grooved surfaces, whose mesh-tier drops take seconds each, when
+        more than one worker is available, else serial (a pool's start, about 1 s, is more
+        than a smooth run's drops cost). The results do not depend on it.
     workers : int, optional
         Local workers.
     progress : bool
@@ -288,6 +291,11 @@ def _options(kw) -> dict:
     o["sub"] = _substrate_for(o["substrate"], o["surface"])
     from .sweep import _kind
 
+    if isinstance(o["scheduler"], str) and o["scheduler"].lower() == "auto":
+        import os
+
+        nw = o["workers"] if o["workers"] is not None else (os.cpu_count() or 1)
+        o["scheduler"] = "local" if o["surface"] == "grooved" and nw > 1 else "serial"
     _kind(o["scheduler"])  # a bad scheduler is an input error before a store is created
     return o
 
@@ -522,8 +530,11 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
             start = _band_start(out[before[i]]) if before[i] is not None else None
             yield i, (t if start is None else _Started(t, start))
 
+    # one task per chunk: a drop costs milliseconds to seconds, far more than handing it out,
+    # and the costly ones (pinned grooved drops) sit together in composition
     for i, r in iter_map(_run_task, handed_out(), len(todo), scheduler=scheduler, workers=workers,
-                         progress=progress, desc=desc, done=len(tasks) - len(todo)):
+                         chunksize=1, progress=progress, desc=desc,
+                         done=len(tasks) - len(todo)):
         if store is not None:
             store.put_object(keys[i], r)
         out[i] = r

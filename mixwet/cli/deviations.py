@@ -56,8 +56,10 @@ def add_parser(subparsers):
     p.add_argument("--method", default="auto", help="solver tier: auto, cap, axisym, mesh")
     p.add_argument("--tol", type=float, default=None,
                    help="solver tolerance, relative (default 1e-6 smooth, 1e-2 grooved)")
-    p.add_argument("--scheduler", default="serial",
-                   help="serial (default), local (process pool) or a Dask address tcp://host:port")
+    p.add_argument("--scheduler", default="auto",
+                   help="auto (default: a local process pool on grooved surfaces, serial on "
+                        "smooth ones), serial, local (process pool) or a Dask address "
+                        "tcp://host:port")
     p.add_argument("--workers", type=int, default=None, help="local workers")
     p.add_argument("--out", default="results", help="output folder (default results/)")
     p.add_argument("--formats", default="png,svg", help="figure formats (default png,svg)")

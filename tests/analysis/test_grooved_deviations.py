@@ -236,3 +236,26 @@ def test_chained_drops_start_from_their_neighbour_only(monkeypatch, tmp_path, sc
     if scheduler == "serial":
         assert seen[71.0] == BandStart(((0, 70, -0.1),)) and seen[81.0] is not None
     store.close()
+
+
+@pytest.mark.parametrize("surface, workers, cpus, expected", [
+    ("grooved", None, 2, "local"), ("grooved", 2, 1, "local"), ("grooved", 1, 2, "serial"),
+    ("grooved", None, 1, "serial"), ("smooth", None, 2, "serial"), ("smooth", 4, 4, "serial")])
+def test_auto_scheduler_pools_only_grooved_runs(monkeypatch, surface, workers, cpus, expected):
+    # scheduler="auto" (the CLI's default): a process pool where the drops are mesh-tier
+    # solves of seconds each and more than one worker is available, else serial
+    import inspect
+
+    import mixwet.analysis.deviations as dev
+
+    monkeypatch.setattr("os.cpu_count", lambda: cpus)
+    kw = {k: p.default for k, p in inspect.signature(dev.run_deviations).parameters.items()}
+    kw.update(surface=surface, workers=workers, scheduler="auto")
+    assert dev._options(kw)["scheduler"] == expected
+
+
+def test_cli_default_scheduler_is_auto():
+    from mixwet.cli import build_parser
+
+    args = build_parser().parse_args(["deviations"])
+    assert args.scheduler == "auto"
