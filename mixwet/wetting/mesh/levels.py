@@ -133,7 +133,8 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         prob, s, p, info = solve_by_depth_continuation(
             m, D0, bond, surface, dict(gtol=gtol, maxiter=maxiter, state=state))
     else:
-        s, p, info = minimise(prob, s0, gtol=gtol, maxiter=maxiter, state=state)
+        s, p, info = minimise(prob, s0, gtol=gtol, maxiter=maxiter, state=state,
+                              early_chord=problem.early_chord)
     seed = s      # finer levels are seeded from the level as built (its uv, its s)
     q = mesh_quality(prob.positions(s), m.T, prob.D)
     if surface is None:

@@ -669,8 +669,15 @@ _SPLU_OPTS = dict(permc_spec="COLAMD", relax=1, panel_size=1)
 _USE_LDL = True
 
 
-def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
+def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None,
+             early_chord=False):
     """Minimise E at V = V0; returns (s, p, info).
+
+    ``early_chord``: reuse the last factorisation as soon as an iterate's residual is below
+    1e-3 (smooth energies: flat and striped walls; one factorisation fewer per level,
+    measured 20-30 % off tol 1e-5 on the flat benchmark drop) instead of after two such
+    iterates (the default, kept where lines pin at groove edges: the early chord stalled an
+    explicit Cassie drop on rectangular ridges at residual 1e-5).
 
     Raises
     ------
@@ -693,21 +700,27 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None):
     big = prob.N >= _DENSE_N
     chord_ok = False
     for it in range(1, maxiter + 1):
-        # chord steps only where a factorisation is dear: a dense one costs less than the
-        # extra iteration of the chord's linear convergence
-        chord = chord_ok and lu is not None and history and history[-1] < 1e-3 and big
         E, g, V, gV, hess = ev   # at s: from before the loop, or the accepted trial point
         p_ls = _vdot(g, gV) / _vdot(gV, gV)
         r = g - p_ls * gV
         res = _norm(r) / max(_norm(g), 1e-300)
+        ok_before = chord_ok
         if history and chord_ok and res > 0.1 * history[-1]:
-            chord_ok = False   # the chord step did not contract: refactorise from now on
+            chord_ok = False   # the last step did not contract: refactorise from now on
         history.append(res)
         if not np.isfinite(res):
             break
         if res <= gtol:
             return s, p_ls, dict(iterations=it - 1, residual=res, history=history,
                                  fallbacks=fallbacks, factorisations=nfact)
+        # chord steps only where a factorisation is dear (a dense one costs less than the
+        # extra iteration of the chord's linear convergence): with early_chord once this
+        # iterate's residual is below 1e-3, else once the previous one's was
+        if early_chord:
+            chord = chord_ok and lu is not None and res < 1e-3 and big
+        else:
+            chord = (ok_before and lu is not None and len(history) > 1
+                     and history[-2] < 1e-3 and big)
         H = None if chord else hess(p)
         rhs = np.concatenate([-(g - p * gV), [prob.V0 - V]])
         step = None

@@ -95,6 +95,9 @@ class MeshProblem:
         Relative projected-gradient norm that counts as the discrete minimum [-].
     maxiter : int
         Newton iterations per level.
+    early_chord : bool
+        Newton's chord steps start at the first iterate below residual 1e-3
+        (:func:`.newton.minimise`); the smooth walls of flat and striped substrates.
     resolution_law : {"flat", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
@@ -127,6 +130,7 @@ class MeshProblem:
     order_check_below: float | None = None
     gtol: float = 1e-10
     maxiter: int = 60
+    early_chord: bool = False
     resolution_law: str = "uncalibrated"
     record: dict = field(default_factory=dict)
     start: str | None = None
