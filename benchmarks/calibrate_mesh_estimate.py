@@ -39,7 +39,7 @@ BONDS = (0.0, 1.0, 5.0)
 # held-out check: the tests' angles and Bond numbers (V = 1 and 2 at rho g / gamma = 1)
 CHECK_THETAS = (30.0, 60.0, 90.0, 120.0)
 CHECK_BONDS = (0.0, 1.0, 2.0 ** (2.0 / 3.0))
-RINGS = (4, 6, 8, 10, 12, 16, 24, 32)
+RINGS = (4, 6, 8, 10, 12, 16, 24, 32, 48)
 
 
 def _reference(sc):
