@@ -202,6 +202,10 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
     """The mesh problem of the band |y| <= b [m]: the Wenzel wall inside, the barrier
     outside (:func:`band_wall`), the start cap at the Wenzel angle stretched by
     ``stretch`` [-] (:func:`start_stretch_for_band`; recorded as ``start_stretch``).
+    Its KKT systems are factorised by the pivoted LU, not QDLDL: with QDLDL the rivulet
+    band probes of the regime-edge scene (tests/mesh/test_effective_regime_edge.py) left
+    the branch under OpenBLAS's Sandybridge kernel and the edge search failed, while they
+    pass under every kernel with the LU.
 
     Examples
     --------
@@ -217,7 +221,8 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
     L = float(scene.volume) ** (1.0 / 3.0)
     th_w = math.degrees(math.acos(_wenzel_cos(scene)))
     return MeshProblem(scene, band_wall(scene, b, L), th_w, stretch=float(stretch),
-                       gtol=gtol, maxiter=int(maxiter), record={"start_stretch": stretch})
+                       gtol=gtol, maxiter=int(maxiter), ldl=False,
+                       record={"start_stretch": stretch})
 
 
 def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60):
