@@ -56,3 +56,21 @@ def test_regime_edge_scene_finishes_in_bounded_solves(monkeypatch):
     else:
         assert r.error_estimate > TOL
         assert "error estimate" in r.reason
+
+
+# 2 x 10 s measured alone on the 2-core machine
+@pytest.mark.slow
+def test_regime_edge_scene_does_not_change_regime_on_round_off(monkeypatch):
+    """The same scene with the KKT systems factorised by QDLDL and by the pivoted LU: the
+    same pinning regime and band. Its coarse probes' 8-ring levels are outside the
+    asymptotic range (angles across 23-192 deg against ~135 on 16 rings, depending on the
+    factorisation and the BLAS kernel); extrapolated from them, the regime was once
+    as-deposited on one path and Gibbs-pinned on the other."""
+    from mixwet.wetting.mesh import newton
+
+    a = solve(SCENE, method="mesh", tol=TOL)
+    monkeypatch.setattr(newton, "_USE_LDL", False)
+    b = solve(SCENE, method="mesh", tol=TOL)
+    assert a.extra["pinning"] == b.extra["pinning"]
+    assert a.extra["band_half_width_m"] == b.extra["band_half_width_m"]
+    assert a.converged == b.converged

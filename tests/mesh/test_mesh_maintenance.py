@@ -177,9 +177,9 @@ def test_edge_search_refuses_a_non_monotone_angle():
 @pytest.mark.slow
 def test_effective_band_is_stable_under_round_off(monkeypatch):
     """The catalogue CD-R drop of the grooved main job (test_mesh_grooved_aspect.SCENE):
-    theta_Y * (1 + 1e-12) and a different sparse LU ordering of its band problems' KKT
-    systems (the change that once altered which probes converged) give the same groove
-    edge and the same angle across."""
+    theta_Y * (1 + 1e-12) and another factorisation of the KKT systems (the pivoted LU
+    instead of QDLDL's L D L^T: a different ordering once altered which probes converged)
+    give the same groove edge and the same angle across."""
     from mixwet.wetting.mesh import newton
     from mixwet.wetting.mesh.substrates.effective import solve_grooved_effective
     from tests.mesh.test_mesh_grooved_aspect import SCENE
@@ -188,7 +188,7 @@ def test_effective_band_is_stable_under_round_off(monkeypatch):
         return solve_grooved_effective(sc, 1e-2)
     a = run(SCENE)
     b = run(SCENE.replace(contact_angle=SCENE.contact_angle * (1 + 1e-12)))
-    monkeypatch.setattr(newton, "_SPLU_OPTS", dict(permc_spec="MMD_AT_PLUS_A"))
+    monkeypatch.setattr(newton, "_USE_LDL", False)
     c = run(SCENE)
     for o in (b, c):
         assert o.extra["band_half_width_m"] == a.extra["band_half_width_m"]

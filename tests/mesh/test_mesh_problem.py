@@ -60,14 +60,13 @@ def test_problem_fields_come_from_the_substrate_model():
                                               offset=0.25)))
     assert not st.isotropic and st.y0 == 0.25 and st.record["y0"] == 0.25
     assert isinstance(st, MeshProblem)
-    # flat and striped walls: QDLDL and early chord steps; the effective groove model's
-    # band problems: the pivoted LU and the old chord rule (see band_problem)
+    # flat and striped walls: early chord steps; the effective groove model's band
+    # problems: the old chord rule (see newton.minimise)
     from mixwet.wetting.mesh.substrates.effective import band_problem
     from mixwet.wetting.substrate import Grooved
 
     band = band_problem(_unit(70.0, Grooved(pitch=0.09, depth=0.0135)), 0.5, 1.2)
-    assert flat.ldl and st.ldl and flat.early_chord and st.early_chord
-    assert not band.ldl and not band.early_chord
+    assert flat.early_chord and st.early_chord and not band.early_chord
 
 
 def test_auto_falls_back_to_the_effective_model_by_decision(monkeypatch):

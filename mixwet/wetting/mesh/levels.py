@@ -118,7 +118,7 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         seeds = ()
     elif surface is not None:
         X0 = laid_on(m, surface)
-    prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface, ldl=problem.ldl)
+    prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface)
     s0 = None
     ss = [_interp_rings(lv.uv, lv.s, m.uv) for lv in seeds]
     if len(ss) == 1:

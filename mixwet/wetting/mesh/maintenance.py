@@ -263,7 +263,7 @@ def maintain_quality(prob, mesh, s, p, info, *, gtol=1e-10, maxiter=60, state=No
 
     def make_problem(X0, D, T):
         return DropProblem(X0, D, T, mesh.line, prob.bond, prob.wall, prob.V0,
-                           groove=prob.groove, ldl=prob.ldl)
+                           groove=prob.groove)
 
     def solve(pr, s0):
         return minimise(pr, s0, gtol=gtol, maxiter=maxiter, state=state)

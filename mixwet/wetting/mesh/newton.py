@@ -7,8 +7,7 @@ Unknowns: one scalar s_i per vertex, X = X0 + s D (fixed unit directions D, see
 
 with c = rho g V^(2/3) / gamma_lv (the Bond number). Newton steps solve the bordered KKT
 system [[H_E - p H_V, gV], [gV^T, 0]] (an L D L^T factorisation by QDLDL, its AMD order
-computed once per sparsity pattern; a pivoted LU where it meets a zero pivot or where the
-problem asks for it, ``ldl=False``;
+computed once per problem and sparsity pattern; a pivoted LU where it meets a zero pivot;
 once the residual is below 1e-3 the last factorisation is reused for chord steps while they
 contract by 10x or more); every trial point is projected back to the exact volume (the root of the
 cubic V(s + beta d), or secant steps on grooves); a backtracking line search on E (on the
@@ -57,10 +56,8 @@ _K2 = np.array([2, 0, 1])   # corner k -> k + 2 (mod 3)
 class DropProblem:
     """Energy, volume and their derivatives in the vertex-move coordinates s."""
 
-    def __init__(self, X0, D, T, line, bond: float, wall: WallField, V0: float, groove=None,
-                 ldl: bool = True):
+    def __init__(self, X0, D, T, line, bond: float, wall: WallField, V0: float, groove=None):
         self.X0, self.D, self.T, self.line = X0, D, T, line
-        self.ldl = bool(ldl)     # KKT systems by QDLDL (else the pivoted LU, see _kkt_solve)
         self.bond, self.wall, self.V0 = float(bond), wall, float(V0)
         self.groove = groove
         self.N = len(X0)
@@ -531,16 +528,15 @@ def _kkt_solve(H, g, shift=0.0):
     ``solve``) and n.
 
     The matrix is symmetric: its upper triangle is factorised as L D L^T by QDLDL (AMD
-    order, computed once per sparsity pattern and thread, then numeric refactorisations
+    order, computed once per problem and sparsity pattern, then numeric refactorisations
     only). QDLDL does not pivot, so a zero pivot (RuntimeError) falls back to a pivoted
-    LU of the same matrix (dense LAPACK below _DENSE_N unknowns, else SuperLU), which is
-    also used throughout where the problem says ``ldl=False``; the LU raises RuntimeError
-    only if the matrix is singular.
+    LU of the same matrix (dense LAPACK below _DENSE_N unknowns, else SuperLU); the
+    fallback raises RuntimeError only if the matrix is singular.
     """
     n = H.N
     pat = _kkt_pattern(H)
     vals = np.concatenate([H.data, g, g, np.full(n, shift)])
-    if _USE_LDL and H.prob.ldl:
+    if _USE_LDL:
         try:
             return _ldl(pat, vals), n
         except RuntimeError:

@@ -98,9 +98,6 @@ class MeshProblem:
     early_chord : bool
         Newton's chord steps start at the first iterate below residual 1e-3
         (:func:`.newton.minimise`); the smooth walls of flat and striped substrates.
-    ldl : bool
-        KKT systems factorised by QDLDL (default); False: by the pivoted LU, for the
-        effective groove model's band problems (see :func:`..substrates.effective.band_problem`).
     resolution_law : {"flat", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
@@ -134,7 +131,6 @@ class MeshProblem:
     gtol: float = 1e-10
     maxiter: int = 60
     early_chord: bool = False
-    ldl: bool = True
     resolution_law: str = "uncalibrated"
     record: dict = field(default_factory=dict)
     start: str | None = None

@@ -202,10 +202,6 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
     """The mesh problem of the band |y| <= b [m]: the Wenzel wall inside, the barrier
     outside (:func:`band_wall`), the start cap at the Wenzel angle stretched by
     ``stretch`` [-] (:func:`start_stretch_for_band`; recorded as ``start_stretch``).
-    Its KKT systems are factorised by the pivoted LU, not QDLDL: with QDLDL the rivulet
-    band probes of the regime-edge scene (tests/mesh/test_effective_regime_edge.py) left
-    the branch under OpenBLAS's Sandybridge kernel and the edge search failed, while they
-    pass under every kernel with the LU.
 
     Examples
     --------
@@ -221,8 +217,7 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
     L = float(scene.volume) ** (1.0 / 3.0)
     th_w = math.degrees(math.acos(_wenzel_cos(scene)))
     return MeshProblem(scene, band_wall(scene, b, L), th_w, stretch=float(stretch),
-                       gtol=gtol, maxiter=int(maxiter), ldl=False,
-                       record={"start_stretch": stretch})
+                       gtol=gtol, maxiter=int(maxiter), record={"start_stretch": stretch})
 
 
 def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60):
@@ -262,6 +257,12 @@ def _solve_band_to_tol(pb, tol, extrapolate):
     if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
         return r
     return solve_problem(pb, tol, extrapolate=extrapolate)
+
+
+# a coarse probe's two levels (n, 2n rings) extrapolate linearly only within this many
+# degrees of each other: the grooved main job's coarse probes differ by at most 4.3 deg
+# (methanol-water, 101 probes), the regime-edge scene's 8-ring levels by 30-110 deg
+_COARSE_JUMP_DEG = 10.0
 
 
 # The coarse root only starts the edge search (which needs no accurate start): the coarse
@@ -360,9 +361,19 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         # the asymptotic range (measured at b = 0.35 a_W: 38.5 deg against 121.8 and 123.1
         # on 8 and 16 rings, and 127.5 deg for a start angle changed by 1e-3 deg; Newton
         # also fails on it first), and the three-level fit passed that noise on
-        kw = dict(options, rings=rings, extrapolate=False) if rings else dict(options)
-        r = _solve_band(scene, t, b, a_w, **kw)
-        return r.contact_angle_perpendicular, r
+        if not rings:
+            r = _solve_band(scene, t, b, a_w, **options)
+            return r.contact_angle_perpendicular, r
+        # a narrow rivulet's n-ring level can be outside that range too (the regime-edge
+        # scene: 8 rings 23 or 192 deg against 135 on 16, by round-off): levels that differ
+        # by more than _COARSE_JUMP_DEG are solved again on 2n and 4n rings, and if those
+        # still do, the finest level's raw angle is the probe's
+        for n in (rings, 2 * rings):
+            r = _solve_band(scene, t, b, a_w, **dict(options, rings=n, extrapolate=False))
+            raw = r.extra["raw"]["contact_angle_perpendicular"]
+            if abs(raw[-1] - raw[-2]) <= _COARSE_JUMP_DEG:
+                return r.contact_angle_perpendicular, r
+        return float(raw[-1]), r
 
     if a_w < 10 * sub.pitch:
         # the model needs many grooves under the drop (width quantised to pitch/2)
