@@ -1,6 +1,7 @@
 """Time the seed's grooved grid: footprint inverses and deviations on grooved polycarbonate.
 
-Run: ``python benchmarks/grooved_deviations_timing.py [--tol 1e-2] [--profile out.prof]``.
+Run: ``python benchmarks/grooved_deviations_timing.py [--tol 1e-2] [--scheduler auto]
+[--profile out.prof]``.
 
 The measured footprints are SYNTHETIC (:func:`mixwet.analysis.synthetic.synthetic_grooved_measured`:
 forward mesh solves at Young angles on the ideal case's line, by default 46 deg pure ethanol
@@ -21,6 +22,9 @@ import warnings
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--tol", type=float, default=None, help="solver tolerance (default: the grooved default)")
+    p.add_argument("--scheduler", default="serial",
+                   help="serial (default: the API's, with the solves counted), or auto (the CLI's "
+                        "default: a local pool on grooves; solves in the pool are not counted)")
     p.add_argument("--profile", default=None, help="write a cProfile of the timed run here")
     p.add_argument("--theta-ends", default="41,46",
                    help="assumed Young angles [deg] of pure methanol, pure ethanol (default 41,46: "
@@ -69,7 +73,7 @@ def main(argv=None) -> int:
         prof.enable()
     t0 = time.perf_counter()
     run = run_deviations("methanol-ethanol", measured=measured, substrate="polycarbonate",
-                         surface="grooved", tol=a.tol)
+                         surface="grooved", tol=a.tol, scheduler=a.scheduler)
     wall = time.perf_counter() - t0
     if prof is not None:
         prof.disable()
@@ -80,7 +84,7 @@ def main(argv=None) -> int:
     print(f"synthetic set: {len(m)} compositions, made in {t_make:.1f} s (not timed)")
     print(f"grooved grid inverse + deviations: {wall:.1f} s wall, {calls['n']} mesh solves "
           f"({calls['s']:.1f} s in solve; {bands['n']} effective-model band solves), "
-          f"tol {run.meta['tol']:g}")
+          f"tol {run.meta['tol']:g}, scheduler {a.scheduler}")
     print("flagged:", t.loc[t["flag"], "percent"].tolist(), "planted: [21, 90]")
     print("regimes:", sorted(set(t["regime"])))
     print("unconverged:", run.meta["n_unconverged"])

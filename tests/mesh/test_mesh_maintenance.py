@@ -174,6 +174,49 @@ def test_edge_search_refuses_a_non_monotone_angle():
     assert len(e.value.state["edges"]) >= 3
 
 
+def test_edge_search_takes_a_rise_within_the_angle_errors_as_measurement():
+    # edge 501 bumped by 0.5 deg: a 0.25 deg rise from edge 500 (searched from 499). Refused
+    # without an angle error (the 0.1 deg default), an answer when both solves carry a 0.5
+    # deg error, refused again when they carry 0.2 deg
+    def bumped(j):
+        return smooth(j) + (0.5 if j == 501 else 0.0)
+    with pytest.raises(ConvergenceError, match="monotonically"):
+        _search_noisy(bumped, 499, None)
+    j, _, _ = _search_noisy(bumped, 499, 0.5)
+    assert j == 502 and bumped(j) <= 100.0 < bumped(j - 1)
+    with pytest.raises(ConvergenceError, match="monotonically"):
+        _search_noisy(bumped, 499, 0.2)
+
+
+def _search_noisy(theta_of_j, j0, err):
+    from mixwet.wetting.mesh.substrates.effective import _edge_search
+
+    def at_edge(j):
+        return theta_of_j(j), j
+    return _edge_search(at_edge, 100.0, j0, 10, 2000, scene=None,
+                        noise=None if err is None else (lambda r: err))
+
+
+def test_band_edge_error_counts_the_edges_a_double_crossing_leaves_uncertain():
+    from types import SimpleNamespace as NS
+
+    from mixwet.wetting.mesh.substrates.effective import band_edge_error
+
+    def res(th):   # a solve whose outputs change by 1e-3 per edge and whose angle is exact
+        keys = dict(base_diameter_parallel=1.0, base_diameter_perpendicular=1.0 + th * 1e-3,
+                    height=1.0, contact_area=1.0, energy=1.0)
+        return NS(extra={"raw": {"contact_angle_perpendicular": [th, th, th]}},
+                  contact_angle_perpendicular=th, **keys)
+
+    hi, lo = (99.9, res(99.9)), (100.2, res(100.2))
+    one = band_edge_error(hi, lo, 100.0, {500: 100.2, 501: 99.9})
+    assert one["uncertain_edges"] == 0 and one["estimate"] == 0.0
+    # edge 497 already below the limit, 499 above it again: the answer 501 is 4 edges uncertain
+    two = band_edge_error(hi, lo, 100.0, {497: 99.95, 499: 100.05, 500: 100.2, 501: 99.9})
+    assert two["uncertain_edges"] == 4
+    assert two["estimate"] == pytest.approx(4 * two["per_edge"])
+
+
 @pytest.mark.slow
 def test_effective_band_is_stable_under_round_off(monkeypatch):
     """The catalogue CD-R drop of the grooved main job (test_mesh_grooved_aspect.SCENE):

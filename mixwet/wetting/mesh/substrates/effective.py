@@ -483,9 +483,10 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         if len(near) == 2 and near[0][0] != near[1][0]:
             slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
         j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene,
-                                    slope if slope is not None and slope < 0 else None)
+                                    slope if slope is not None and slope < 0 else None,
+                                    noise=_angle_error)
         refinement = "edge search: " + search
-        band = band_edge_error(edges[j], edges[j - 1], lim)
+        band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges))
         stages = [(0, j, edges[j][0] - edges[j - 1][0])]
         # the angle across converges more slowly than the outputs (O(h), and pre-asymptotic
         # while the mesh does not resolve the pinning step): where the edge is uncertain by
@@ -509,14 +510,15 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             level_set, edges = n_next, {}
             try:
                 j_n, r_n, search = _edge_search(at_edge, lim, j_start, j_min, j_max, scene,
-                                                slope_j if slope_j < 0 else None)
+                                                slope_j if slope_j < 0 else None,
+                                                noise=_angle_error)
             except ConvergenceError as e:   # keep the coarser answer and its estimate
                 level_set, edges = kept
                 refinement += f"; on {n_next // 2}-{2 * n_next} rings failed ({e})"
                 break
             j, r = j_n, r_n
             refinement += f"; on {n_next // 2}-{2 * n_next} rings: " + search
-            band = band_edge_error(edges[j], edges[j - 1], lim)
+            band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges))
             stages.append((n_next, j, edges[j][0] - edges[j - 1][0]))
         b = j * sub.pitch + off
     else:
@@ -585,7 +587,7 @@ _BAND_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height",
               "contact_area", "energy")
 
 
-def band_edge_error(at_hi, at_lo, lim) -> dict:
+def band_edge_error(at_hi, at_lo, lim, solved=None) -> dict:
     """Uncertainty of the outputs from the choice of the pinning edge [-].
 
     The answer is the edge j with theta(j) <= lim < theta(j - 1); each theta carries an
@@ -601,6 +603,11 @@ def band_edge_error(at_hi, at_lo, lim) -> dict:
         The angle across [deg] and the solve at edges j and j - 1.
     lim : float
         The pinning limit [deg].
+    solved : dict, optional
+        Every solved edge j -> angle across [deg] of the search; where they cross the limit
+        more than once (a rise within the angles' errors, see :func:`_edge_search`), k is at
+        least the distance from edge j to the farthest crossing
+        (:func:`_crossing_span`).
 
     Returns
     -------
@@ -616,10 +623,30 @@ def band_edge_error(at_hi, at_lo, lim) -> dict:
         k = 0
     else:
         k = math.ceil(max(e_hi, e_lo) / step) if step > 0 else math.inf
+    if solved:
+        k = max(k, _crossing_span(solved, lim))
     est = k * per_edge if k else 0.0
     return {"angle_error_deg": max(e_hi, e_lo), "uncertain_edges": k, "per_edge": per_edge,
             "estimate": float(est)}
 
+
+
+def _crossing_span(solved, lim) -> int:
+    """Edges between the first solved edge at or below the limit and the edge after the last
+    one above it (0 where the solved angles cross the limit once).
+
+    Examples
+    --------
+    >>> _crossing_span({543: 110.3, 544: 110.1, 545: 110.3, 546: 109.7}, 110.2)
+    2
+    >>> _crossing_span({500: 100.1, 501: 99.9, 510: 97.0}, 100.0)
+    0
+    """
+    below = [j for j, th in solved.items() if th <= lim]
+    above = [j for j, th in solved.items() if th > lim]
+    if not below or not above:
+        return 0
+    return max(0, max(above) + 1 - min(below))
 
 
 # finest middle ring count of the edge decision's level sets (their finest level: 2 x this;
@@ -666,7 +693,12 @@ def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
 _MONOTONE_TOL = 0.1
 
 
-def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None):
+def _angles(edges) -> dict:
+    """Edge j -> angle across [deg] of the solved edges {j: (angle, result)}."""
+    return {j: th for j, (th, _) in edges.items()}
+
+
+def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
     """Smallest groove-edge index j with theta_perp(edge j) <= lim, by bracketing and
     integer regula falsi on solves at the requested resolution.
 
@@ -677,8 +709,11 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None):
     root by regula falsi on the index (safeguarded by bisection), so the probes depend on the
     signs and sizes of f only, never on which probe of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
     (j + 1, then j - 1); the returned band is checked: f(j) <= 0 < f(j - 1), both solved, and
-    f non-increasing over all solved edges (to _MONOTONE_TOL). ConvergenceError otherwise (with the solved
-    edges in its state). Returns (j, result at j, a one-line account).
+    f non-increasing over all solved edges (to _MONOTONE_TOL, or to the larger of the two
+    neighbouring solves' angle errors ``noise(result)`` [deg] where given: a rise within
+    them is measurement, and :func:`band_edge_error` counts the edges it leaves uncertain).
+    ConvergenceError otherwise (with the solved edges in its state). Returns (j, result at
+    j, a one-line account).
     """
     vals = {}
 
@@ -772,7 +807,11 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None):
              f"{fhi + lim:.4g} deg)")
     ks = sorted(vals)
     fs = np.array([vals[k][0] for k in ks])
-    if np.any(np.diff(fs) > _MONOTONE_TOL):
+    allowed = np.full(max(len(ks) - 1, 0), _MONOTONE_TOL)
+    if noise is not None and len(ks) > 1:
+        e = np.array([noise(vals[k][1]) for k in ks])
+        allowed = np.maximum(allowed, np.maximum(e[1:], e[:-1]))
+    if np.any(np.diff(fs) > allowed):
         fail("the angle across does not fall monotonically as the band widens (solved "
              "edges " + ", ".join(f"{k}: {v + lim:.4g}" for k, v in zip(ks, fs, strict=True))
              + " deg)")
