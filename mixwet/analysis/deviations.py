@@ -525,16 +525,23 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
     before = _chain_links(chains, len(tasks))
 
     def handed_out():
-        # read lazily by iter_map: a task's neighbour is used if solved by then
-        for i, t in todo:
+        # read lazily by iter_map, one task per free worker: the first task (in order) whose
+        # chain neighbour is solved or that has none, else the first; serially, the order
+        pending = list(todo)
+        while pending:
+            k = next((k for k, (i, _) in enumerate(pending)
+                      if before[i] is None or out[before[i]] is not None), 0)
+            i, t = pending.pop(k)
             start = _band_start(out[before[i]]) if before[i] is not None else None
             yield i, (t if start is None else _Started(t, start))
 
     # one task per chunk: a drop costs milliseconds to seconds, far more than handing it out,
-    # and the costly ones (pinned grooved drops) sit together in composition
+    # and the costly ones (pinned grooved drops) sit together in composition; chained tasks
+    # one per worker in flight, so that a freed worker's next task sees every finished result
+    chained = any(b is not None for b in before)
     for i, r in iter_map(_run_task, handed_out(), len(todo), scheduler=scheduler, workers=workers,
                          chunksize=1, progress=progress, desc=desc,
-                         done=len(tasks) - len(todo)):
+                         done=len(tasks) - len(todo), in_flight=1 if chained else 2):
         if store is not None:
             store.put_object(keys[i], r)
         out[i] = r

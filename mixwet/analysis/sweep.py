@@ -70,7 +70,8 @@ def parallel_map(fn: Callable[[Any], Any], items: Sequence, *, scheduler: Any = 
 
 def iter_map(fn: Callable[[Any], Any], indexed: Iterable[tuple[int, Any]], n: int, *,
              scheduler: Any = "local", workers: int | None = None, chunksize: int | None = None,
-             progress: bool = False, desc: str = "sweep", done: int = 0) -> Iterator[tuple[int, Any]]:
+             progress: bool = False, desc: str = "sweep", done: int = 0,
+             in_flight: int = 2) -> Iterator[tuple[int, Any]]:
     """Yield ``(i, fn(item))`` for the pairs ``(i, item)`` of ``indexed`` as each completes
     (in any order), with at most a few tasks per worker in flight, so that neither the work
     items nor the results pile up in memory.
@@ -87,6 +88,11 @@ def iter_map(fn: Callable[[Any], Any], indexed: Iterable[tuple[int, Any]], n: in
         As in :func:`parallel_map`.
     done : int
         Items finished before (a resumed run): where the progress bar starts.
+    in_flight : int
+        Chunks per local worker submitted ahead (default 2). A chunk is submitted only
+        after the results before it were yielded, so with 1 the item read next is read
+        after every other finished result was taken (for work that starts from its
+        neighbours' results).
 
     Raises
     ------
@@ -103,11 +109,15 @@ def iter_map(fn: Callable[[Any], Any], indexed: Iterable[tuple[int, Any]], n: in
         raise InputError("workers", workers, "an integer >= 1")
     if chunksize is not None and (int(chunksize) != chunksize or chunksize < 1):
         raise InputError("chunksize", chunksize, "an integer >= 1")
+    if int(in_flight) != in_flight or in_flight < 1:
+        raise InputError("in_flight", in_flight, "an integer >= 1")
     kind = _kind(scheduler)
-    return _iter_map(fn, indexed, int(n), kind, scheduler, workers, chunksize, progress, desc, done)
+    return _iter_map(fn, indexed, int(n), kind, scheduler, workers, chunksize, progress, desc, done,
+                     int(in_flight))
 
 
-def _iter_map(fn, indexed, n, kind, scheduler, workers, chunksize, progress, desc, done):
+def _iter_map(fn, indexed, n, kind, scheduler, workers, chunksize, progress, desc, done,
+              in_flight=2):
     if n <= 0:
         return
     nw = int(workers or os.cpu_count() or 1)
@@ -121,7 +131,7 @@ def _iter_map(fn, indexed, n, kind, scheduler, workers, chunksize, progress, des
                     yield i, fn(item)
                     bar.update(1)
         elif kind in ("local", "threads"):
-            yield from _pool_map(fn, chunks, kind, min(nw, math.ceil(n / cs)), bar)
+            yield from _pool_map(fn, chunks, kind, min(nw, math.ceil(n / cs)), bar, in_flight)
         else:
             yield from _dask_map(fn, chunks, scheduler, bar)
     finally:
@@ -158,8 +168,9 @@ def _kind(scheduler) -> str:
                      "address or a dask.distributed.Client")
 
 
-def _pool_map(fn, chunks, kind, nw, bar):
-    """Process (or thread) pool, at most two chunks per worker in flight. On the way out (an
+def _pool_map(fn, chunks, kind, nw, bar, in_flight=2):
+    """Process (or thread) pool, at most ``in_flight`` chunks per worker in flight; a finished
+    chunk's results are yielded before the next chunk is read. On the way out (an
     error, Ctrl-C, SIGTERM turned into KeyboardInterrupt, or the consumer stopping) the queued
     chunks are cancelled and the worker processes ended at once, not waited for."""
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
@@ -172,7 +183,7 @@ def _pool_map(fn, chunks, kind, nw, bar):
     pending: dict = {}
     finished = False
     try:
-        for c in itertools.islice(chunks, 2 * nw):
+        for c in itertools.islice(chunks, in_flight * nw):
             pending[pool.submit(_run_chunk, fn, c)] = len(c)
         while pending:
             ready, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -183,10 +194,10 @@ def _pool_map(fn, chunks, kind, nw, bar):
                 except BrokenProcessPool:
                     raise ClusterError("a local worker process died (killed, or out of memory); "
                                        "rerun to resume from the checkpoint") from None
-                for c in itertools.islice(chunks, 1):
-                    pending[pool.submit(_run_chunk, fn, c)] = len(c)
                 yield from res
                 bar.update(size)
+                for c in itertools.islice(chunks, 1):
+                    pending[pool.submit(_run_chunk, fn, c)] = len(c)
         finished = True
     finally:
         if finished:

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from mixwet.analysis.sweep import parallel_map, sweep_points
+from mixwet.analysis.sweep import iter_map, parallel_map, sweep_points
 from mixwet.errors import InputError
 
 ITEMS = list(range(40))
@@ -43,6 +43,30 @@ def test_worker_errors_propagate():
 def test_bad_options(kw):
     with pytest.raises(InputError):
         parallel_map(abs, [1], **kw)
+
+
+@pytest.mark.parametrize("scheduler", ["local", "threads"])
+@pytest.mark.parametrize("in_flight", [1, 2])
+def test_pool_reads_the_next_item_after_the_finished_results(scheduler, in_flight):
+    # 2 workers, one item per chunk: the first 2 * in_flight items are read up front; every
+    # later one only after the results before it were yielded (what a chained deviations run
+    # needs to hand a freed worker a task whose neighbour is solved)
+    taken = []
+
+    def items():
+        for k in range(8):
+            yield k, len(taken)    # the number of results taken when item k was read
+
+    for _, seen in iter_map(abs, items(), 8, scheduler=scheduler, workers=2, chunksize=1,
+                            in_flight=in_flight):
+        taken.append(seen)
+    assert sorted(taken) == [0] * (2 * in_flight) + list(range(1, 9 - 2 * in_flight))
+
+
+@pytest.mark.parametrize("in_flight", [0, 1.5])
+def test_bad_in_flight(in_flight):
+    with pytest.raises(InputError, match="in_flight"):
+        list(iter_map(abs, [(0, 1)], 1, scheduler="serial", in_flight=in_flight))
 
 
 def test_grid_order_and_size():
