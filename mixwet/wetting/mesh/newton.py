@@ -7,7 +7,7 @@ Unknowns: one scalar s_i per vertex, X = X0 + s D (fixed unit directions D, see
 
 with c = rho g V^(2/3) / gamma_lv (the Bond number). Newton steps solve the bordered KKT
 system [[H_E - p H_V, gV], [gV^T, 0]] (an L D L^T factorisation by QDLDL, its AMD order
-computed once per problem and sparsity pattern; a pivoted LU where it meets a zero pivot;
+computed once per sparsity pattern and thread; a pivoted LU where it meets a zero pivot;
 once the residual is below 1e-3 the last factorisation is reused for chord steps while they
 contract by 10x or more); every trial point is projected back to the exact volume (the root of the
 cubic V(s + beta d), or secant steps on grooves); a backtracking line search on E (on the
@@ -20,6 +20,7 @@ Convergence means the projected gradient |g_E - p g_V| has fallen to round-off l
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 
@@ -528,7 +529,7 @@ def _kkt_solve(H, g, shift=0.0):
     ``solve``) and n.
 
     The matrix is symmetric: its upper triangle is factorised as L D L^T by QDLDL (AMD
-    order, computed once per problem and sparsity pattern, then numeric refactorisations
+    order, computed once per sparsity pattern and thread, then numeric refactorisations
     only). QDLDL does not pivot, so a zero pivot (RuntimeError) falls back to a pivoted
     LU of the same matrix (dense LAPACK below _DENSE_N unknowns, else SuperLU); the
     fallback raises RuntimeError only if the matrix is singular.
@@ -560,8 +561,6 @@ def _ldl(pat, vals):
     """QDLDL factors of the KKT matrix whose triplet values are ``vals``, refactorised in
     place in the solver kept for this pattern and thread (a minimiser only ever uses its
     latest factorisation, and one thread runs one minimiser at a time)."""
-    import threading
-
     up = pat.upper()
     data = np.bincount(up.inv, weights=vals[up.take], minlength=up.nnz)
     key = (id(pat), threading.get_ident())

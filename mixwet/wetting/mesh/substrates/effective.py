@@ -630,7 +630,6 @@ def band_edge_error(at_hi, at_lo, lim, solved=None) -> dict:
             "estimate": float(est)}
 
 
-
 def _crossing_span(solved, lim) -> int:
     """Edges between the first solved edge at or below the limit and the edge after the last
     one above it (0 where the solved angles cross the limit once).
