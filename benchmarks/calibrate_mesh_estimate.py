@@ -12,8 +12,11 @@ striped scene a solve at n1 = 64 extrapolated (its own estimate is stated in the
 The calibration angles (20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg) differ from the
 angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
 
-Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check]``
-(``--check``: the held-out grid of the tests' angles and Bond numbers); ``... table.csv --fit``
+Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check |
+--striped-grid]`` (``--check``: the held-out grid of the tests' angles and Bond numbers;
+``--striped-grid``: striped scenes that neither the tests nor the benchmark solve, at fixed
+rings and along the user's path ``solve_mesh(scene, tol=...)``, against a 96-ring solve, about
+two minutes); ``... table.csv --fit``
 recomputes the estimate of every solve of a written table from its raw levels and refits
 the law of richardson.py (``_LAW_A``, ``_LAW_B``) on it
 (about 5 minutes for the flat grid on a 2-core machine).
@@ -40,6 +43,16 @@ BONDS = (0.0, 1.0, 5.0)
 CHECK_THETAS = (30.0, 60.0, 90.0, 120.0)
 CHECK_BONDS = (0.0, 1.0, 2.0 ** (2.0 / 3.0))
 RINGS = (4, 6, 8, 10, 12, 16, 24, 32, 48)
+# held-out striped scenes, V = 1, gamma = 1, default edge smoothing (a tenth of the narrower
+# of stripe and gap): (theta, (period, width, stripe angle), rho g / gamma); none is a scene
+# of the tests or of benchmarks/bench_mesh.py
+STRIPED_GRID = ((45.0, (3.0, 0.8, 35.0), 0.0), (80.0, (3.0, 1.2, 60.0), 0.0),
+                (95.0, (3.0, 1.0, 110.0), 0.0), (65.0, (1.5, 0.5, 40.0), 1.0),
+                (55.0, (2.5, 1.4, 75.0), 1.0), (70.0, (1.2, 0.6, 45.0), 0.0),
+                (40.0, (2.0, 0.7, 55.0), 0.0), (85.0, (1.8, 0.9, 65.0), 2.0))
+STRIPED_RINGS = (8, 12, 16, 20, 24, 32, 40, 48, 64)
+STRIPED_TOLS = (1e-3, 1e-4, 3e-5, 1e-5)
+STRIPED_REF_RINGS = 96
 
 
 def _reference(sc):
@@ -141,11 +154,64 @@ def fit(path):
               f"(within a factor {worst:.2f})")
 
 
+def _values(r):
+    return {k: float(getattr(r, k)) for k in KEYS}
+
+
+def striped_grid(path):
+    """Fixed-ring and user-path solves of STRIPED_GRID against a STRIPED_REF_RINGS solve:
+    one CSV row per solve with the worst output's true error over the estimate."""
+    import numpy as np
+
+    rows = []
+    for theta, (period, width, theta_s), rg in STRIPED_GRID:
+        sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=rg,
+                   gravity=1.0, substrate=Striped(period=period, width=width,
+                                                  contact_angle=theta_s))
+        fine = solve_mesh(sc, rings=STRIPED_REF_RINGS)
+        ref = _values(fine)
+        runs = [("rings", n, dict(rings=n)) for n in STRIPED_RINGS]
+        runs += [("tol", t, dict(tol=t)) for t in STRIPED_TOLS]
+        for mode, value, kw in runs:
+            row = dict(theta=theta, period=period, width=width, stripe_angle=theta_s,
+                       rho_g_over_gamma=rg, ref_estimate=fine.error_estimate, mode=mode,
+                       value=value)
+            t0 = time.perf_counter()
+            try:
+                r = solve_mesh(sc, **kw)
+            except Exception as e:  # noqa: BLE001 - a refused solve is a row of the table
+                rows.append(row | dict(note=type(e).__name__))
+                continue
+            true = {k: abs(v / ref[k] - 1.0) for k, v in _values(r).items()}
+            worst = max(true, key=true.get)
+            rows.append(row | dict(levels="/".join(map(str, r.extra["levels"])),
+                                   estimate=r.error_estimate, true=true[worst], worst=worst,
+                                   ratio=true[worst] / r.error_estimate,
+                                   converged=r.converged, wall=round(time.perf_counter() - t0, 4),
+                                   note=""))
+            print(theta, period, width, theta_s, rg, mode, value, rows[-1]["ratio"], flush=True)
+    fields = ["theta", "period", "width", "stripe_angle", "rho_g_over_gamma", "ref_estimate",
+              "mode", "value", "levels", "estimate", "true", "worst", "ratio", "converged",
+              "wall", "note"]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fields)
+        w.writeheader()
+        w.writerows(rows)
+    for mode in ("rings", "tol"):
+        q = np.array([r["ratio"] for r in rows if r["mode"] == mode and "ratio" in r])
+        refused = sum(1 for r in rows if r["mode"] == mode and r["note"])
+        print(f"{mode}: {len(q)} solves, true/estimate median {np.median(q):.3f}, "
+              f"max {q.max():.3f}, above 1: {int((q > 1).sum())}; refused: {refused}")
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     path = next((a for a in argv if a.endswith(".csv")), "speed_grid.csv")
     if "--fit" in argv:
         fit(path)
+        return
+    if "--striped-grid" in argv:
+        striped_grid(path)
         return
     rows = []
     if "--striped" in argv:
