@@ -71,6 +71,11 @@ def _reference(sc):
             "pressure": ax.pressure}
 
 
+def _values(r):
+    """The outputs KEYS of a result, as floats."""
+    return {k: float(getattr(r, k)) for k in KEYS}
+
+
 def _rows(label, theta, bond, sc, ref, rings):
     out = []
     for n1 in rings:
@@ -82,10 +87,7 @@ def _rows(label, theta, bond, sc, ref, rings):
                             note=type(e).__name__))
             continue
         wt = time.perf_counter() - t
-        best = {"base_diameter_parallel": r.base_diameter_parallel,
-                "base_diameter_perpendicular": r.base_diameter_perpendicular,
-                "height": r.height, "lv_area": r.lv_area, "contact_area": r.contact_area,
-                "energy": r.energy, "pressure": r.pressure}
+        best = _values(r)
         for k in KEYS:
             raw = r.extra["raw"][k]
             out.append(dict(scene=label, theta=theta, bond=bond, n1=n1, key=k,
@@ -154,10 +156,6 @@ def fit(path):
               f"(within a factor {worst:.2f})")
 
 
-def _values(r):
-    return {k: float(getattr(r, k)) for k in KEYS}
-
-
 def striped_grid(path):
     """Fixed-ring and user-path solves of STRIPED_GRID against a STRIPED_REF_RINGS solve:
     one CSV row per solve with the worst output's true error over the estimate."""
@@ -218,11 +216,7 @@ def main(argv=None):
         sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
                    substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
         fine = solve_mesh(sc, rings=64)
-        ref = {"base_diameter_parallel": fine.base_diameter_parallel,
-               "base_diameter_perpendicular": fine.base_diameter_perpendicular,
-               "height": fine.height, "lv_area": fine.lv_area,
-               "contact_area": fine.contact_area, "energy": fine.energy,
-               "pressure": fine.pressure}
+        ref = _values(fine)
         print("striped reference estimate", fine.error_estimate, flush=True)
         rows += _rows("striped", 60.0, 0.0, sc, ref, (4, 6, 8, 12, 16, 24))
     else:
