@@ -16,7 +16,8 @@ Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--st
 --striped-grid]`` (``--check``: the held-out grid of the tests' angles and Bond numbers;
 ``--striped-grid``: striped scenes that neither the tests nor the benchmark solve, at fixed
 rings and along the user's path ``solve_mesh(scene, tol=...)``, against a 96-ring solve, about
-two minutes); ``... table.csv --fit``
+two minutes; ``--delta-factor F`` smooths their stripe edges over F times the narrower of
+stripe and gap instead of the default 0.1); ``... table.csv --fit``
 recomputes the estimate of every solve of a written table from its raw levels and refits
 the law of richardson.py (``_LAW_A``, ``_LAW_B``) on it
 (about 5 minutes for the flat grid on a 2-core machine).
@@ -50,7 +51,7 @@ STRIPED_GRID = ((45.0, (3.0, 0.8, 35.0), 0.0), (80.0, (3.0, 1.2, 60.0), 0.0),
                 (95.0, (3.0, 1.0, 110.0), 0.0), (65.0, (1.5, 0.5, 40.0), 1.0),
                 (55.0, (2.5, 1.4, 75.0), 1.0), (70.0, (1.2, 0.6, 45.0), 0.0),
                 (40.0, (2.0, 0.7, 55.0), 0.0), (85.0, (1.8, 0.9, 65.0), 2.0))
-STRIPED_RINGS = (8, 12, 16, 20, 24, 32, 40, 48, 64)
+STRIPED_RINGS = (8, 12, 16, 20, 24, 28, 32, 40, 48, 64)
 STRIPED_TOLS = (1e-3, 1e-4, 3e-5, 1e-5)
 STRIPED_REF_RINGS = 96
 
@@ -156,9 +157,11 @@ def fit(path):
               f"(within a factor {worst:.2f})")
 
 
-def striped_grid(path):
-    """Fixed-ring and user-path solves of STRIPED_GRID against a STRIPED_REF_RINGS solve:
-    one CSV row per solve with the worst output's true error over the estimate."""
+def striped_grid(path, delta_factor=0.1):
+    """Fixed-ring and user-path solves of STRIPED_GRID, stripe edges smoothed over
+    ``delta_factor`` times the narrower of stripe and gap, against a STRIPED_REF_RINGS solve:
+    one CSV row per solve with the worst output's true error over the estimate and the
+    solve's ``stripe_resolution``."""
     import numpy as np
 
     rows = []
@@ -166,17 +169,18 @@ def striped_grid(path):
         sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=rg,
                    gravity=1.0, substrate=Striped(period=period, width=width,
                                                   contact_angle=theta_s))
-        fine = solve_mesh(sc, rings=STRIPED_REF_RINGS)
+        delta = delta_factor * min(width, period - width)
+        fine = solve_mesh(sc, rings=STRIPED_REF_RINGS, delta=delta)
         ref = _values(fine)
         runs = [("rings", n, dict(rings=n)) for n in STRIPED_RINGS]
         runs += [("tol", t, dict(tol=t)) for t in STRIPED_TOLS]
         for mode, value, kw in runs:
             row = dict(theta=theta, period=period, width=width, stripe_angle=theta_s,
-                       rho_g_over_gamma=rg, ref_estimate=fine.error_estimate, mode=mode,
-                       value=value)
+                       rho_g_over_gamma=rg, delta=delta, ref_estimate=fine.error_estimate,
+                       mode=mode, value=value)
             t0 = time.perf_counter()
             try:
-                r = solve_mesh(sc, **kw)
+                r = solve_mesh(sc, delta=delta, **kw)
             except Exception as e:  # noqa: BLE001 - a refused solve is a row of the table
                 rows.append(row | dict(note=type(e).__name__))
                 continue
@@ -186,11 +190,11 @@ def striped_grid(path):
                                    estimate=r.error_estimate, true=true[worst], worst=worst,
                                    ratio=true[worst] / r.error_estimate,
                                    converged=r.converged, wall=round(time.perf_counter() - t0, 4),
-                                   note=""))
+                                   stripe_resolution=r.extra["stripe_resolution"], note=""))
             print(theta, period, width, theta_s, rg, mode, value, rows[-1]["ratio"], flush=True)
-    fields = ["theta", "period", "width", "stripe_angle", "rho_g_over_gamma", "ref_estimate",
-              "mode", "value", "levels", "estimate", "true", "worst", "ratio", "converged",
-              "wall", "note"]
+    fields = ["theta", "period", "width", "stripe_angle", "rho_g_over_gamma", "delta",
+              "ref_estimate", "mode", "value", "levels", "estimate", "true", "worst", "ratio",
+              "converged", "wall", "stripe_resolution", "note"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fields)
         w.writeheader()
@@ -200,6 +204,12 @@ def striped_grid(path):
         refused = sum(1 for r in rows if r["mode"] == mode and r["note"])
         print(f"{mode}: {len(q)} solves, true/estimate median {np.median(q):.3f}, "
               f"max {q.max():.3f}, above 1: {int((q > 1).sum())}; refused: {refused}")
+        for name, keep in (("resolved", lambda x: x <= 1.0), ("not resolved", lambda x: x > 1.0)):
+            q = np.array([r["ratio"] for r in rows if r["mode"] == mode and "ratio" in r
+                          and keep(r["stripe_resolution"])])
+            if len(q):
+                print(f"  stripe_resolution {name}: {len(q)} solves, median {np.median(q):.3f}, "
+                      f"max {q.max():.3f}, above 1: {int((q > 1).sum())}")
 
 
 def main(argv=None):
@@ -209,7 +219,8 @@ def main(argv=None):
         fit(path)
         return
     if "--striped-grid" in argv:
-        striped_grid(path)
+        factor = float(argv[argv.index("--delta-factor") + 1]) if "--delta-factor" in argv else 0.1
+        striped_grid(path, factor)
         return
     rows = []
     if "--striped" in argv:

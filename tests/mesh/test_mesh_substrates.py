@@ -38,6 +38,25 @@ def test_wide_wetting_stripe_elongates_drop_along_it():
     assert abs(r.volume - 1.0) < 1e-10 and r.extra["quality"]["inverted"] == 0
 
 
+def test_stripe_resolution_is_the_coarsest_line_spacing_over_the_smoothing():
+    # the benchmark's striped scene (benchmarks/bench_mesh.py): rings 8 solves levels 4/8/16,
+    # whose coarsest contact line has 6 x 4 vertices (6 n below ~100 deg)
+    sc = _unit(60.0, Striped(period=3.0, width=1.0, contact_angle=50.0))
+    a = solve_mesh(sc, rings=8, delta=0.3)
+    cl = a.extra["contact_line"]
+    perimeter = np.linalg.norm(np.roll(cl, -1, axis=0) - cl, axis=1).sum()
+    assert len(cl) == 6 * 16
+    assert a.extra["stripe_resolution"] == pytest.approx(perimeter / 24 / 0.3, rel=1e-12)
+    # twice the rings halve it, a third of the smoothing (the default, a tenth of the
+    # 1-wide stripe) triples it, up to the change of the line's length between the solves
+    b = solve_mesh(sc, rings=16, delta=0.3)
+    c = solve_mesh(sc, rings=8)
+    assert b.extra["stripe_resolution"] == pytest.approx(a.extra["stripe_resolution"] / 2, rel=0.01)
+    assert c.extra["stripe_resolution"] == pytest.approx(3 * a.extra["stripe_resolution"], rel=0.01)
+    assert a.extra["stripe_resolution"] < 1.0 < c.extra["stripe_resolution"]
+    assert "stripe_resolution" not in solve_mesh(_unit(60.0, Flat()), rings=8).extra
+
+
 def test_striped_solution_is_a_local_minimum():
     # the projected Hessian at the converged point has no negative eigenvalue (besides
     # round-off), i.e. Newton found a minimum, not a saddle

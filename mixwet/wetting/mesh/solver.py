@@ -18,9 +18,8 @@ from ..._validate import choice, in_range
 from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Grooved
-from .levels import solve_problem
 from .richardson import rings_for_tol
-from .substrates.chemical import chemical_problem
+from .substrates.chemical import solve_chemical
 from .substrates.effective import solve_grooved_effective
 from .substrates.grooves import auto_choice, effective_applies, solve_grooved_explicit
 
@@ -143,7 +142,8 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         the per-level values, the contact line ``contact_line`` (m, 3) [m], the mesh
         quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
         angle before / after, see :func:`.maintenance.maintain_quality`) and the Newton residual
-        history.
+        history; on stripes ``stripe_resolution``, the coarsest level's contact-line spacing
+        over the edge smoothing (:func:`.substrates.chemical.stripe_resolution`).
 
     Raises
     ------
@@ -180,6 +180,6 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
                           maxiter=int(maxiter), band_start=band_start)
     else:
         gtol = newton_gtol(tol) if gtol is None else gtol
-        r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
-                          rings=rings, extrapolate=extrapolate)
+        r = solve_chemical(scene, tol, delta, rings=rings, extrapolate=extrapolate, gtol=gtol,
+                           maxiter=maxiter)
     return r.replace(wall_time=time.perf_counter() - t0)

@@ -18,14 +18,18 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ...._validate import in_range
 from ....errors import InputError
 from ....physics import wall_tension
+from ...result import DropResult
 from ...substrate import Flat, Grooved, Striped
+from ..levels import solve_problem
 from ..problem import MeshProblem
 from ..wall import striped_wall, uniform_wall
 
-__all__ = ["chemical_problem"]
+__all__ = ["chemical_problem", "solve_chemical", "stripe_resolution"]
 
 
 def chemical_problem(scene, delta: float | None = None, *, gtol: float = 1e-10,
@@ -84,3 +88,51 @@ def chemical_problem(scene, delta: float | None = None, *, gtol: float = 1e-10,
                            record={"stripe_smoothing_m": d, "y0": y0}, **common)
     raise InputError("substrate", sub, "Flat or Striped here (grooved substrates go through "
                      "solve_mesh and the groove models; Evolver export takes Flat or Striped)")
+
+
+def stripe_resolution(result) -> float | None:
+    """Mean contact-line vertex spacing of a striped solve's coarsest level over the
+    stripe-edge smoothing delta [-]; None for a flat substrate.
+
+    The spacing is the finest level's contact-line length over its vertex count, times the
+    ratio of the finest to the coarsest ring count (the line's vertex count grows with the
+    rings). At or below 1 the coarsest level resolves the smoothing.
+
+    Measured (``benchmarks/calibrate_mesh_estimate.py --striped-grid``, 8 held-out striped
+    scenes at fixed rings n1 = 8-64 against 96-ring solves; worst output's true error over
+    the estimate): with delta = 0.3 x the narrower stripe (``--delta-factor 0.3``), 80
+    solves, at most 0.65; with the default delta (0.1 x), 4 of 80 above 1, three of them
+    (1.1-2.1) at a resolution above 1, the fourth (2.2) on a scene whose reference's own
+    estimate exceeds the error compared.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.scene import Scene
+    >>> from mixwet.wetting.substrate import Striped
+    >>> sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+    ...            substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
+    >>> r = solve_chemical(sc, None, 0.3, rings=8)
+    >>> round(stripe_resolution(r), 2)   # 4 rings: 24 line vertices on a line 6.55 long
+    0.91
+    """
+    d = result.extra.get("stripe_smoothing_m")
+    if d is None:
+        return None
+    cl = np.asarray(result.extra["contact_line"], float)
+    perimeter = float(np.linalg.norm(np.roll(cl, -1, axis=0) - cl, axis=1).sum())
+    levels = result.extra["levels"]
+    return perimeter / len(cl) * levels[-1] / levels[0] / float(d)
+
+
+def solve_chemical(scene, tol: float | None, delta: float | None = None, *,
+                   rings: int | None = None, extrapolate: bool = True, gtol: float = 1e-10,
+                   maxiter: int = 60) -> DropResult:
+    """A drop on a flat or striped substrate: :func:`chemical_problem` solved by the level
+    loop (:func:`..levels.solve_problem`; options as :func:`..solver.solve_mesh`). On stripes
+    ``extra["stripe_resolution"]`` is :func:`stripe_resolution`: above 1 the coarsest level
+    does not resolve the edge smoothing, where the error estimate was measured to fall
+    below the true error at times (see there)."""
+    r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
+                      rings=rings, extrapolate=extrapolate)
+    res = stripe_resolution(r)
+    return r if res is None else r.replace(extra=dict(r.extra, stripe_resolution=res))
