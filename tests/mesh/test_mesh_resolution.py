@@ -15,9 +15,12 @@ import pytest
 
 from mixwet.wetting.axisym import solve_axisym
 from mixwet.wetting.cap import cap_geometry
-from mixwet.wetting.mesh import solve_mesh
+from mixwet.wetting.mesh import MeshProblem, solve_mesh
+from mixwet.wetting.mesh.levels import solve_problem
 from mixwet.wetting.mesh.richardson import next_rings, plan_rings, predicted_estimate
+from mixwet.wetting.mesh.substrates.chemical import chemical_problem
 from mixwet.wetting.scene import Scene
+from mixwet.wetting.substrate import Striped
 
 FIELDS = ("base_diameter", "height", "lv_area", "contact_area", "energy", "pressure")
 
@@ -111,3 +114,35 @@ def test_next_rings_aims_at_tol_and_at_most_doubles():
     scale = 2e-3 / predicted_estimate(8, 60.0, 0.0)
     assert scale * predicted_estimate(n, 60.0, 0.0) <= 1e-3 / 1.25
     assert next_rings(8, 1.0, 1e-5, 60.0, 0.0) == 16
+
+
+# the benchmark's striped scene (benchmarks/bench_mesh.py): its base diameters' limit from
+# Surface Evolver's quadratic runs, 2.2906818 along the stripe and 1.8892176 across
+# (docs/methods/mesh.md, "Striped substrate against Surface Evolver")
+STRIPED = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+                substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
+STRIPED_D = (2.2906818, 1.8892176)
+
+
+def test_striped_plan_starts_below_the_floor_where_the_smoothing_is_resolved():
+    # smoothed over 0.3, the coarsest level resolves the edges from n1 = 8: the plan is the
+    # striped law's (12 at 1e-3), not the 20-ring floor; smoothed over the default 0.1 it is
+    # resolved from n1 = 24 only, and the floor's 10/20/40 levels stay
+    assert chemical_problem(STRIPED, 0.3).resolved_from() == 8
+    assert chemical_problem(STRIPED).resolved_from() == 24
+    r = solve_mesh(STRIPED, tol=1e-3, delta=0.3)
+    assert r.extra["levels"] == [6, 12, 24] and r.extra["stripe_resolution"] <= 1.0
+    err = max(abs(r.base_diameter_parallel / STRIPED_D[0] - 1),
+              abs(r.base_diameter_perpendicular / STRIPED_D[1] - 1))
+    assert r.converged and err <= r.error_estimate <= 1e-3, (err, r.error_estimate)
+    assert solve_mesh(STRIPED, tol=1e-3).extra["levels"] == [10, 20, 40]
+
+
+def test_striped_plan_falls_back_to_the_floor_when_the_line_is_not_resolved(monkeypatch):
+    # a prediction that says resolved where the solved coarsest level is not (the default
+    # smoothing, 0.1, at n1 = 8: spacing ~0.27) is not trusted: the floor's levels answer
+    pb = chemical_problem(STRIPED)
+    monkeypatch.setattr(MeshProblem, "resolved_from", lambda self: 8)
+    assert plan_rings(1e-3, 60.0, 0.0, "striped", pb.resolved_from()) == 12
+    r = solve_problem(pb, 1e-3)
+    assert r.extra["levels"] == [10, 20, 40]

@@ -25,7 +25,15 @@ from .maintenance import maintain_quality
 from .measure import footprint_and_angles, mesh_quality
 from .newton import DropProblem, minimise
 from .problem import MeshLevel, MeshProblem
-from .richardson import check_asymptotic, estimate, extrapolate_levels, next_rings, plan_rings, rings_for_tol
+from .richardson import (
+    check_asymptotic,
+    estimate,
+    extrapolate_levels,
+    next_rings,
+    plan_rings,
+    rings_for_tol,
+    striped_resolved,
+)
 from .topography import laid_on, newton_budget, no_maintenance, remeshed_start, solve_by_depth_continuation
 
 __all__ = ["solve_level", "solve_levels", "solve_problem", "first_rings", "Extrapolation",
@@ -51,7 +59,7 @@ def first_rings(tol: float, rings: int | None, extrapolate: bool,
         return int(rings)
     if extrapolate and problem is not None:
         return plan_rings(tol, float(problem.scene.contact_angle), problem.bond,
-                          problem.resolution_law)
+                          problem.resolution_law, problem.resolved_from())
     return rings_for_tol(tol) if extrapolate else max(4, 2 * math.ceil(math.sqrt(0.25 / tol) / 2))
 
 
@@ -252,6 +260,12 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
     return out
 
 
+def _line_spacing(level: MeshLevel) -> float:
+    """Mean contact-line vertex spacing of a solved level [scaled length]."""
+    cl = level.X[level.line, :2]
+    return float(np.linalg.norm(np.roll(cl, -1, axis=0) - cl, axis=1).sum()) / len(cl)
+
+
 def _cheaper_refinement(n1: int, n_new: int) -> int:
     """The next middle ring count: ``n_new`` (levels n_new/2, n_new, 2 n_new, all new), or
     2 n1 where that is cheaper in vertices, since its levels n1 and 2 n1 are solved already
@@ -301,6 +315,9 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
     scene = problem.scene
     sols = {}
     on_surface = problem.surface is not None
+    law = problem.resolution_law
+    if law == "striped" and not striped_resolved(problem.resolved_from()):
+        law = "uncalibrated"
     while True:
         ns = [max(2, n1 // 2), n1, 2 * n1] if extrapolate else [max(2, n1 // 2), n1]
         for i, n in enumerate(ns):
@@ -326,10 +343,17 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
             err_vec = observed_order_error(raw, err_vec, keys, skip=spoke,
                                            below=problem.order_check_below)
         err = estimate(keys, best, err_vec)
+        if law == "striped" and not fixed and _line_spacing(lv[0]) > problem.feature_length:
+            # the plan's prediction of the line missed: the coarsest level does not resolve
+            # the smoothing, so the 20-ring floor's plan, as for unresolved stripes
+            law = "uncalibrated"
+            if n1 < rings_for_tol(tol):
+                n1 = rings_for_tol(tol)
+                continue
         if err <= tol or fixed:
             break
         n_new = _cheaper_refinement(n1, next_rings(n1, err, tol, float(scene.contact_angle),
-                                                   problem.bond, problem.resolution_law))
+                                                   problem.bond, law))
         if 2 * n_new > MAX_RINGS:
             raise ConvergenceError(f"mesh error estimate {err:.2g} above tol = {tol:g} at the "
                                    f"finest allowed resolution ({MAX_RINGS} rings)", len(ns),

@@ -14,11 +14,12 @@ All lengths in the solver's scaled units: L = V^(1/3), tensions in units of gamm
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .build import ProfileTable, RingMesh, cap_profile, cap_table, profile_table
+from .build import ProfileTable, RingMesh, cap_profile, cap_radius, cap_table, profile_table
 from .wall import WallField
 
 __all__ = ["MeshProblem", "MeshLevel", "start_profile"]
@@ -98,13 +99,18 @@ class MeshProblem:
     early_chord : bool
         Newton's chord steps start at the first iterate below residual 1e-3
         (:func:`.newton.minimise`); the smooth walls of flat and striped substrates.
-    resolution_law : {"flat", "uncalibrated"}
+    resolution_law : {"flat", "striped", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
-        law with its 20-ring floor. Stripes use it too: on the stability grid's 75 deg
-        stripe (width/period 0.2, Bo 1, tol 1e-3) a striped law fitted on one scene
-        chose 13/26/52 levels whose estimate, 1.1e-4, fell below the 1.6e-4 change to a
-        finer solve.
+        law with its 20-ring floor. "striped" plans below that floor only where the
+        coarsest level resolves ``feature_length`` (:meth:`resolved_from`), and is the
+        uncalibrated law elsewhere: on the stability grid's 75 deg stripe (width/period 0.2,
+        Bo 1, tol 1e-3, edges smoothed over less than the line spacing) a striped law fitted
+        on one scene chose 13/26/52 levels whose estimate, 1.1e-4, fell below the 1.6e-4
+        change to a finer solve.
+    feature_length : float, optional
+        The shortest length over which the wall changes along the contact line [scaled
+        length]: the stripe-edge smoothing; None on a uniform wall.
     record : dict
         What the substrate model reports in ``DropResult.extra`` (e.g. the stripe
         smoothing, the groove state).
@@ -132,6 +138,7 @@ class MeshProblem:
     maxiter: int = 60
     early_chord: bool = False
     resolution_law: str = "uncalibrated"
+    feature_length: float | None = None
     record: dict = field(default_factory=dict)
     start: str | None = None
     profile: tuple | None = None
@@ -161,6 +168,29 @@ class MeshProblem:
         kind = "axisym" if (bond > 2.0 or theta0 > 150.0) else "cap"
         kinds = [kind] if bond == 0 else [kind, "cap" if kind == "axisym" else "axisym"]
         return kinds[:1] if self.surface is not None else kinds
+
+    def resolved_from(self) -> int | None:
+        """Smallest middle ring count n1 (a multiple of 4) whose coarsest level (n1/2 rings,
+        6 n1/2 contact-line vertices) is predicted to space its contact line at most
+        ``feature_length`` apart, on a line 1.1 times the start cap's perimeter (an
+        elongated drop's is longer: 1.01 times on the benchmark's striped scene); None
+        without a feature length.
+
+        Examples
+        --------
+        >>> from mixwet.wetting.scene import Scene
+        >>> from mixwet.wetting.mesh.wall import uniform_wall
+        >>> pb = MeshProblem(Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0),
+        ...                  uniform_wall(-0.5), 60.0, feature_length=0.3)
+        >>> pb.resolved_from()   # perimeter 1.1 x 2 pi 0.9975 over 3 n1 vertices <= 0.3
+        8
+        """
+        if self.feature_length is None:
+            return None
+        theta = math.radians(float(self.start_angle))
+        perimeter = 1.1 * 2.0 * math.pi * cap_radius(1.0, float(self.start_angle)) * math.sin(theta)
+        n_c = math.ceil(perimeter / (6.0 * float(self.feature_length)) - 1e-9)
+        return 4 * math.ceil(n_c / 2)
 
     def started(self, kind: str) -> MeshProblem:
         """The problem with its start profile (and its arc-length table) of ``kind``."""

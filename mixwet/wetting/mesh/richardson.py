@@ -13,7 +13,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 
-__all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate",
+__all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate", "striped_resolved",
            "extrapolate_levels", "calibrated_coefficients", "estimate", "check_asymptotic", "observed_orders"]
 
 # Safety factor of the grid convergence index for two-grid estimates with an assumed order
@@ -73,6 +73,17 @@ _PLAN_MARGIN_BEYOND = 1.6
 _PLAN_MARGIN_RINGS = 24
 
 
+# Law of the error estimate on stripes whose edge smoothing the coarsest level resolves,
+# E(n1) ~ B n1^-2 with the spoke diameter's h^2 ln h correction setting it: B = est n1^2
+# was 0.020-0.059 on the 5 of the 8 held-out striped scenes whose estimate converges
+# (benchmarks/calibrate_mesh_estimate.py --striped-grid --delta-factor 0.3, n1 12-64), 0.05-
+# 0.57 on the other 3, whose misses re-plan; B is the first group's upper end. The plan's
+# ring counts are multiples of 4 (levels n1/2, n1, 2 n1 all even): an odd coarsest level
+# had 3-18 times the estimate of its even neighbours on the benchmark's striped scene.
+_STRIPE_B = 0.06
+_STRIPE_MIN_RINGS = 8
+
+
 def _margin(n: int) -> float:
     return _PLAN_MARGIN if n <= _PLAN_MARGIN_RINGS else _PLAN_MARGIN_BEYOND
 _MIN_PLAN_RINGS = 4
@@ -125,12 +136,17 @@ def _first_even(pred, tol, n_from, n_to):
     return n
 
 
-def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> int:
+def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
+               resolved_from: int | None = None) -> int:
     """Middle ring count n1 (even) of the first try for a requested tolerance.
 
     ``law`` "flat": the smallest n1 >= 4 whose predicted estimate (:func:`predicted_estimate`)
-    is below tol / 1.25 (tol / 1.6 beyond 24 rings). "uncalibrated" (stripes, grooves): the old h^2 law with its 20-ring
-    floor (:func:`rings_for_tol`).
+    is below tol / 1.25 (tol / 1.6 beyond 24 rings). "striped" with ``resolved_from`` below
+    the 20-ring floor (stripes whose edge smoothing the coarsest level resolves from that
+    n1 on, :meth:`.problem.MeshProblem.resolved_from`): the smallest multiple of 4, at least
+    that and 8, with 1.25 B n1^-2 <= tol (B = 0.06). Otherwise ("uncalibrated", grooves;
+    stripes not resolved below the floor): the old h^2 law with its 20-ring floor
+    (:func:`rings_for_tol`).
 
     Parameters
     ----------
@@ -147,11 +163,25 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat") -> 
     --------
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
     (8, 18, 54)
+    >>> [plan_rings(t, 60.0, 0.0, "striped", 8) for t in (1e-3, 1e-4, 1e-5)]
+    [12, 28, 88]
+    >>> plan_rings(1e-3, 60.0, 0.0, "striped", 24), plan_rings(1e-3, 60.0, 0.0, "striped")
+    (20, 20)
     """
+    if law == "striped" and striped_resolved(resolved_from):
+        n = 4 * math.ceil(max(resolved_from, _STRIPE_MIN_RINGS) / 4)
+        while n < 128 and _PLAN_MARGIN * _STRIPE_B / n ** 2 > tol:
+            n += 4
+        return n
     if law != "flat":
         return rings_for_tol(tol)
     return _first_even(lambda n: _margin(n) * predicted_estimate(n, theta_deg, bond), tol,
                        _MIN_PLAN_RINGS, 128)
+
+
+def striped_resolved(resolved_from) -> bool:
+    """The striped plan applies: the smoothing is resolved below the 20-ring floor."""
+    return resolved_from is not None and resolved_from < _MIN_RINGS
 
 
 def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
@@ -163,14 +193,23 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     as h^2, aim there with 15 % margin. Never more than doubling (a coarse estimate may be
     pre-asymptotic and far too large), at least n1 + 2.
 
+    On resolved stripes (``law`` "striped") the estimate's B n^-2 law (:func:`plan_rings`)
+    scaled to the measured estimate, for tol / 1.25, on multiples of 4.
+
     Examples
     --------
     >>> next_rings(20, 1.2e-4, 1e-4), next_rings(20, 1.0, 1e-4)
     (26, 40)
+    >>> next_rings(12, 1.2e-4, 1e-4, law="striped"), next_rings(8, 1.0, 1e-4, law="striped")
+    (16, 16)
+    >>> next_rings(24, 1.8e-5, 1e-5, law="striped")
+    36
     >>> next_rings(8, 2e-3, 1e-3, 60.0, 0.0)
     12
     """
     hi = 2 * n1
+    if law == "striped":   # the B n^-2 law scaled to the miss, tol / 1.25, multiples of 4
+        return min(hi, max(n1 + 4, 4 * math.ceil(n1 * math.sqrt(_PLAN_MARGIN * err / tol) / 4)))
     if theta_deg is None or law != "flat":
         return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
     scale = err / predicted_estimate(n1, theta_deg, bond)

@@ -84,7 +84,7 @@ def chemical_problem(scene, delta: float | None = None, *, gtol: float = 1e-10,
                             d / L)
         y0 = sub.offset / L
         return MeshProblem(scene, wall, math.degrees(math.acos(c_eff)), y0=y0,
-                           order_check_below=1.5,
+                           order_check_below=1.5, resolution_law="striped", feature_length=d / L,
                            record={"stripe_smoothing_m": d, "y0": y0}, **common)
     raise InputError("substrate", sub, "Flat or Striped here (grooved substrates go through "
                      "solve_mesh and the groove models; Evolver export takes Flat or Striped)")
