@@ -392,6 +392,7 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
         "quality": fin.quality,
         "mesh_maintenance": [s.maintenance for s in levels],
         "contact_line": fin.X[fin.line] * L,
+        "coarsest_line_spacing_m": _line_spacing(levels[0]) * L,
         "volume_error": float(abs(raw[-1][keys.index("volume")] - 1.0)),
         "extrapolated": bool(extrapolate),
         **problem.record,

@@ -139,7 +139,8 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         tier "mesh"; lengths [m], energy [J], pressure [Pa], angles [deg]; ``mesh`` is
         ``(vertices [m], triangles)`` of the finest mesh; ``profile`` (flat substrates)
         the ring-averaged (r, z) [m] from the contact line to the apex; ``extra`` holds
-        the per-level values, the contact line ``contact_line`` (m, 3) [m], the mesh
+        the per-level values, the contact line ``contact_line`` (m, 3) [m] and the coarsest
+        level's mean contact-line vertex spacing ``coarsest_line_spacing_m`` [m], the mesh
         quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
         angle before / after, see :func:`.maintenance.maintain_quality`) and the Newton residual
         history; on stripes ``stripe_resolution``, the coarsest level's contact-line spacing

@@ -18,8 +18,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ...._validate import in_range
 from ....errors import InputError
 from ....physics import wall_tension
@@ -91,12 +89,10 @@ def chemical_problem(scene, delta: float | None = None, *, gtol: float = 1e-10,
 
 
 def stripe_resolution(result) -> float | None:
-    """Mean contact-line vertex spacing of a striped solve's coarsest level over the
-    stripe-edge smoothing delta [-]; None for a flat substrate.
-
-    The spacing is the finest level's contact-line length over its vertex count, times the
-    ratio of the finest to the coarsest ring count (the line's vertex count grows with the
-    rings). At or below 1 the coarsest level resolves the smoothing.
+    """Mean contact-line vertex spacing of a striped solve's coarsest level
+    (``extra["coarsest_line_spacing_m"]``, the quantity the level loop's striped plan checks)
+    over the stripe-edge smoothing delta [-]; None for a flat substrate. At or below 1 the
+    coarsest level resolves the smoothing.
 
     Measured (``benchmarks/calibrate_mesh_estimate.py --striped-grid``, 8 held-out striped
     scenes at fixed rings n1 = 8-64 against 96-ring solves; worst output's true error over
@@ -112,16 +108,13 @@ def stripe_resolution(result) -> float | None:
     >>> sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
     ...            substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
     >>> r = solve_chemical(sc, None, 0.3, rings=8)
-    >>> round(stripe_resolution(r), 2)   # 4 rings: 24 line vertices on a line 6.55 long
+    >>> round(stripe_resolution(r), 2)   # 4 rings: 24 line vertices on a line 6.5 long
     0.91
     """
     d = result.extra.get("stripe_smoothing_m")
     if d is None:
         return None
-    cl = np.asarray(result.extra["contact_line"], float)
-    perimeter = float(np.linalg.norm(np.roll(cl, -1, axis=0) - cl, axis=1).sum())
-    levels = result.extra["levels"]
-    return perimeter / len(cl) * levels[-1] / levels[0] / float(d)
+    return float(result.extra["coarsest_line_spacing_m"]) / float(d)
 
 
 def solve_chemical(scene, tol: float | None, delta: float | None = None, *,
