@@ -27,8 +27,8 @@ _EST_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height", 
 
 # Floor of the resolution for substrates whose estimate law is not calibrated (grooves,
 # explicit and effective): there the levels 10/20/40 are the coarsest measured to be in the
-# asymptotic range (stripes too: see MeshProblem.resolution_law). Flat substrates plan
-# from the calibrated law instead.
+# asymptotic range (stripes too, unless the coarsest level resolves their edge smoothing:
+# see MeshProblem.resolution_law). Flat substrates plan from the calibrated law instead.
 _MIN_RINGS = 20
 # Old h^2 law of the n/2n extrapolated base radius (theta = 60 deg, Bo 0 and 1): 9e-5 at
 # n = 8, falling as n^-3.3, times 1.5; kept for the grooved floor above.
