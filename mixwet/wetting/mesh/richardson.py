@@ -81,6 +81,7 @@ _PLAN_MARGIN_RINGS = 24
 # ring counts are multiples of 4 (levels n1/2, n1, 2 n1 all even): an odd coarsest level
 # had 3-18 times the estimate of its even neighbours on the benchmark's striped scene.
 _STRIPE_B = 0.06
+# the coarsest n1 of that grid (below it the law and the estimate's safety are unmeasured)
 _STRIPE_MIN_RINGS = 8
 
 
