@@ -112,28 +112,9 @@ def _angles(X, T):
     return np.arctan2(np.sqrt(np.add.reduce(cr * cr, axis=-1)), np.einsum("mkj,mkj->mk", u, v))
 
 
-def _min_angle(X, T):
-    """(M,) smallest interior angle [rad] of every triangle. With e_k the edge opposite
-    corner k, the angle at k is atan2(2A, -e_{k+1} . e_{k+2}) (2A = |e_1 x e_2|, the same
-    at every corner), smallest where the dot product is largest: one atan2 per triangle."""
-    P0, P1, P2 = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
-    e0, e1, e2 = P1 - P2, P2 - P0, P0 - P1
-
-    def dot(u, v):
-        return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1] + u[:, 2] * v[:, 2]
-    dots = np.maximum(np.maximum(-dot(e1, e2), -dot(e2, e0)), -dot(e0, e1))
-    cr = cross(e1, e2)
-    return np.arctan2(np.sqrt(np.add.reduce(cr * cr, axis=-1)), dots)
-
-
 def triangle_min_angle_deg(X: np.ndarray, T: np.ndarray) -> np.ndarray:
     """Smallest interior angle [deg] of every triangle."""
     return np.degrees(_angles(X, T).min(1))
-
-
-def _normals(X, T):
-    a, b, c = X[T[:, 0]], X[T[:, 1]], X[T[:, 2]]
-    return cross(b - a, c - a)
 
 
 def _has_key(skey, x):
@@ -142,6 +123,36 @@ def _has_key(skey, x):
         return np.zeros(0, bool)
     p = np.minimum(np.searchsorted(skey, x), len(skey) - 1)
     return skey[p] == x
+
+
+# equiangulation works on coordinate rows (3, N), so that its per-edge gathers and products
+# run on contiguous arrays
+
+def _dot_rows(u, v):
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+
+def _cross_rows(u, v):
+    out = np.empty_like(u)
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+    return out
+
+
+def _min_angle_rows(e0, e1, e2):
+    """(M,) smallest interior angle [rad] of the triangles with edges e_k (rows (3, M), e_k
+    opposite corner k): the angle at k is atan2(2A, -e_{k+1} . e_{k+2}) (2A = |e_1 x e_2|,
+    the same at every corner), smallest where the dot product is largest: one atan2 per
+    triangle."""
+    dots = np.maximum(np.maximum(-_dot_rows(e1, e2), -_dot_rows(e2, e0)), -_dot_rows(e0, e1))
+    cr = _cross_rows(e1, e2)
+    return np.arctan2(np.sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]), dots)
+
+
+def _min_angle_of(Xr, T):
+    P0, P1, P2 = Xr[:, T[:, 0]], Xr[:, T[:, 1]], Xr[:, T[:, 2]]
+    return _min_angle_rows(P1 - P2, P2 - P0, P0 - P1)
 
 
 def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
@@ -174,54 +185,62 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
     (1, [[0, 2, 3], [1, 2, 3]])
     """
     T = np.array(T, dtype=np.int64, copy=True)
+    Xr = np.ascontiguousarray(np.asarray(X, float).T)
     M = len(T)
     gain = np.radians(gain_deg)
     flips = 0
+    tri = np.repeat(np.arange(M), 3)
     # only edges of triangles changed by the last sweep (or of pairs refused because their
     # new edge existed) can have become flippable: the others were judged on the same two
     # triangles already, so each sweep after the first looks at a few edges only
     dirty = np.ones(M, bool)
     for _ in range(max_sweeps):
-        # directed half-edges (i -> j) with their triangle and the opposite corner
+        # directed half-edges (i -> j) with their triangle and the opposite corner; the two
+        # half-edges of an interior edge are neighbours in the order of the undirected key
         i = T.ravel()
-        j = np.roll(T, -1, axis=1).ravel()
-        o = np.roll(T, -2, axis=1).ravel()
-        t = np.repeat(np.arange(M), 3)
+        j = T[:, [1, 2, 0]].ravel()
+        o = T[:, [2, 0, 1]].ravel()
         N = int(T.max()) + 1
-        key = i * N + j
-        rkey = j * N + i
-        order = np.argsort(key)
-        skey = key[order]
-        pos = np.searchsorted(skey, rkey)
-        pos = np.minimum(pos, len(key) - 1)
-        twin = order[pos]
-        has = key[twin] == rkey
+        ukey = np.minimum(i, j) * N + np.maximum(i, j)
+        order = np.argsort(ukey, kind="stable")
+        skey = ukey[order]
+        pair = np.nonzero(skey[1:] == skey[:-1])[0]
+        twin = np.full(len(i), -1, np.int64)
+        twin[order[pair]] = order[pair + 1]
+        twin[order[pair + 1]] = order[pair]
+        has = twin >= 0
+        has[has] = (i[twin[has]] == j[has]) & (j[twin[has]] == i[has])
         e = np.nonzero(has & (i < j))[0]          # each interior edge once
-        e = e[dirty[t[e]] | dirty[t[twin[e]]]]
+        e = e[dirty[tri[e]] | dirty[tri[twin[e]]]]
         if len(e) == 0:
             break
         f = twin[e]
         a, b, c, d = i[e], j[e], o[e], o[f]
-        t1, t2 = t[e], t[f]
+        t1, t2 = tri[e], tri[f]
         # the pair's triangles are rows of T up to rotation, and an angle does not depend on
         # where the corner list starts
-        amin = _min_angle(X, T) if len(e) > M // 2 else None
-        old = (np.minimum(amin[t1], amin[t2]) if amin is not None else
-               np.minimum(_min_angle(X, T[t1]), _min_angle(X, T[t2])))
-        n1 = np.stack([a, d, c], 1)
-        n2 = np.stack([d, b, c], 1)
-        new = np.minimum(_min_angle(X, n1), _min_angle(X, n2))
-        # orientation kept: the new normals agree with the old pair's summed normal
-        ref = _normals(X, np.stack([a, b, c], 1)) + _normals(X, np.stack([b, a, d], 1))
-        ok = ((np.einsum("mk,mk->m", _normals(X, n1), ref) > 0)
-              & (np.einsum("mk,mk->m", _normals(X, n2), ref) > 0)
+        if len(e) > M // 2:
+            amin = _min_angle_of(Xr, T)
+            old = np.minimum(amin[t1], amin[t2])
+        else:
+            old = np.minimum(_min_angle_of(Xr, T[t1]), _min_angle_of(Xr, T[t2]))
+        # the new pair (a, d, c), (d, b, c); orientation kept: their normals agree with the
+        # old pair's summed normal
+        Pa, Pb, Pc, Pd = Xr[:, a], Xr[:, b], Xr[:, c], Xr[:, d]
+        ca, cd = Pc - Pa, Pc - Pd
+        new = np.minimum(_min_angle_rows(Pd - Pc, ca, Pa - Pd),
+                         _min_angle_rows(Pb - Pc, cd, Pd - Pb))
+        ref = _cross_rows(Pb - Pa, ca) + _cross_rows(Pa - Pb, Pd - Pb)
+        ok = ((_dot_rows(_cross_rows(Pd - Pa, ca), ref) > 0)
+              & (_dot_rows(_cross_rows(Pb - Pd, cd), ref) > 0)
               & (new > old + gain) & (c != d))
         # the edge c-d must not exist already (a flip would duplicate it): looked up in the
-        # sorted half-edge keys, for the candidates only
+        # sorted edge keys, for the candidates only
         cand = np.nonzero(ok)[0]
-        cd = _has_key(skey, c[cand] * N + d[cand]) | _has_key(skey, d[cand] * N + c[cand])
-        refused = cand[cd]
-        cand = cand[~cd]
+        cc, dd = c[cand], d[cand]
+        dup = _has_key(skey, np.minimum(cc, dd) * N + np.maximum(cc, dd))
+        refused = cand[dup]
+        cand = cand[~dup]
         if len(cand) == 0:
             break
         # disjoint triangle sets, greediest gain first
@@ -233,8 +252,8 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
                 used[t1[k]] = used[t2[k]] = True
                 take.append(k)
         take = np.array(take)
-        T[t1[take]] = n1[take]
-        T[t2[take]] = n2[take]
+        T[t1[take]] = np.stack([a[take], d[take], c[take]], 1)
+        T[t2[take]] = np.stack([d[take], b[take], c[take]], 1)
         flips += len(take)
         dirty = used
         dirty[t1[refused]] = dirty[t2[refused]] = True
