@@ -486,13 +486,17 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
         A checkpoint store (:class:`mixwet.analysis.checkpoint.Checkpoint`): tasks found in it
         are not solved again, and every new result is stored as it completes.
     chains : list, optional
-        A label per task (None: none). A drop task whose label an earlier task carries starts
-        from the result of the last such task already solved when it is handed out (stored
-        or just solved; with the serial scheduler always the previous one): where the
-        effective groove model searches its pinning edge, it starts at that neighbour's
-        (:class:`~mixwet.wetting.mesh.substrates.effective.BandStart`). A start changes
-        which solves the search makes, not its answer, so the results do not depend on the
-        labels, the order or the scheduler.
+        A label per task (None: none); the tasks of a label form a chain in list order. A
+        drop task starts from the result of its previous task in the chain, or else of its
+        next one, if that is solved when it is handed out (stored or just solved; with the
+        serial scheduler always the previous one): where the effective groove model
+        searches its pinning edge, it starts at that neighbour's
+        (:class:`~mixwet.wetting.mesh.substrates.effective.BandStart`). Tasks are handed
+        out so that few start without one: a worker that finds no task with a solved
+        neighbour takes the chain task farthest from those handed out (with two workers on
+        one chain, the second starts at its other end). A start changes which solves the
+        search makes, not its answer, so the results do not depend on the labels, the order
+        or the scheduler.
 
     Returns
     -------
@@ -523,17 +527,28 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
     out = [have.get(k) if k is not None else None for k in keys]
     todo = [(i, t) for i, t in enumerate(tasks) if keys[i] is None or keys[i] not in have]
     before = _chain_links(chains, len(tasks))
+    after = _chain_links(None if chains is None else chains[::-1], len(tasks))[::-1]
+    after = [None if a is None else len(tasks) - 1 - a for a in after]
+    pos = _chain_positions(chains, len(tasks))
+
+    def neighbour(i):
+        # the solved chain neighbour a task starts from: the previous one, else the next one
+        for j in (before[i], after[i]):
+            if j is not None and out[j] is not None:
+                return j
+        return None
 
     def handed_out():
-        # read lazily by iter_map, one task per free worker: the first task (in order) whose
-        # chain neighbour is solved or that has none, else the first; serially, the order
-        pending = list(todo)
+        # read lazily by iter_map, one task per free worker (see _pick); serially, the order
+        pending = [i for i, _ in todo]
+        task = dict(todo)
+        taken = {i for i in range(len(tasks)) if out[i] is not None}   # stored
         while pending:
-            k = next((k for k, (i, _) in enumerate(pending)
-                      if before[i] is None or out[before[i]] is not None), 0)
-            i, t = pending.pop(k)
-            start = _band_start(out[before[i]]) if before[i] is not None else None
-            yield i, (t if start is None else _Started(t, start))
+            i = pending.pop(_pick(pending, chains, pos, neighbour, taken))
+            taken.add(i)
+            j = neighbour(i)
+            start = _band_start(out[j]) if j is not None else None
+            yield i, (task[i] if start is None else _Started(task[i], start))
 
     # one task per chunk: a drop costs milliseconds to seconds, far more than handing it out,
     # and the costly ones (pinned grooved drops) sit together in composition; chained tasks
@@ -577,6 +592,47 @@ def _chain_links(chains, n) -> list:
             before[i] = last.get(c)
             last[c] = i
     return before
+
+
+def _pick(pending, chains, pos, neighbour, taken) -> int:
+    """Which of the ``pending`` task indices to hand out next (its place in ``pending``): the
+    first that has no chain, heads its chain (``pos`` 0) or has a solved chain neighbour
+    (``neighbour(i)`` not None); else the chain task farthest (in chain positions ``pos``)
+    from every task of its chain in ``taken`` (handed out or solved), the first of equals.
+    So a second worker takes a chain from its far end, and the chain's other tasks then
+    start from a neighbour.
+
+    Examples
+    --------
+    >>> chains, pos = ["a"] * 5, [0, 1, 2, 3, 4]
+    >>> _pick([0, 1, 2, 3, 4], chains, pos, lambda i: None, set())   # the chain's head
+    0
+    >>> _pick([1, 2, 3, 4], chains, pos, lambda i: None, {0})        # 0 in flight: the far end
+    3
+    >>> _pick([2, 3], chains, pos, lambda i: 4 if i == 3 else None, {0, 1, 4})  # 4 solved
+    1
+    """
+    for k, i in enumerate(pending):
+        if chains is None or chains[i] is None or pos[i] == 0 or neighbour(i) is not None:
+            return k
+
+    def distance(i):
+        return min((abs(pos[i] - pos[q]) for q in taken if chains[q] == chains[i]),
+                   default=math.inf)
+    return max(range(len(pending)), key=lambda k: (distance(pending[k]), -k))
+
+
+def _chain_positions(chains, n) -> list:
+    """Per task, its place in its label's chain (0, 1, ...; None: no label)."""
+    place = [None] * n
+    if chains is None:
+        return place
+    count: dict = {}
+    for i, c in enumerate(chains):
+        if c is not None:
+            place[i] = count.get(c, 0)
+            count[c] = place[i] + 1
+    return place
 
 
 def _band_start(result):

@@ -204,7 +204,8 @@ def test_a_wicking_or_gap_footprint_is_a_result_value(monkeypatch, regime, kind)
 @pytest.mark.parametrize("scheduler", ["serial", "threads"])
 def test_chained_drops_start_from_their_neighbour_only(monkeypatch, tmp_path, scheduler):
     # solve_tasks(chains=...): a drop is handed the band start of the previous drop of its
-    # chain when that one is solved (serial: always; threads: when done by then, else none),
+    # chain when that one is solved (serial: always; threads: when done by then, else the
+    # next drop's if that one is, else none),
     # never of another chain; a stored result serves as a start too, and the start is not
     # part of the checkpoint key. The solver is a stand-in recording what it was given.
     import mixwet.wetting.solve as solve_mod
@@ -236,6 +237,40 @@ def test_chained_drops_start_from_their_neighbour_only(monkeypatch, tmp_path, sc
     if scheduler == "serial":
         assert seen[71.0] == BandStart(((0, 70, -0.1),)) and seen[81.0] is not None
     store.close()
+
+
+def test_a_second_worker_takes_a_chain_from_its_far_end(monkeypatch):
+    # two workers on one chain: while the first drop is in flight the other worker starts at
+    # the chain's far end and works back, each drop starting from its solved next neighbour
+    # (the first drop is held until the second is solved, so the order is fixed)
+    import threading
+
+    import mixwet.wetting.solve as solve_mod
+    from mixwet.analysis.deviations import DropTask, solve_tasks
+    from mixwet.wetting.mesh.substrates.effective import BandStart
+    from mixwet.wetting.result import spreads_result
+    from mixwet.wetting.scene import Scene
+
+    seen, order, second_done = {}, [], threading.Event()
+
+    def fake(scene, method="auto", tol=None, band_start=None):
+        a = float(scene.contact_angle)
+        if a == 70.0:
+            assert second_done.wait(30)
+        seen[a] = band_start
+        order.append(a)
+        if a == 71.0:
+            second_done.set()
+        return spreads_result(scene).replace(extra={"edge_stages": ((0, int(a), -0.1),)})
+
+    monkeypatch.setattr(solve_mod, "solve", fake)
+    angles = (70.0, 71.0, 72.0, 73.0, 74.0)
+    tasks = [DropTask(Scene(9e-9, 0.05, a), "auto", 1e-2) for a in angles]
+    out = solve_tasks(tasks, scheduler="threads", workers=2, chains=["ideal"] * 5)
+    assert len(out) == 5 and order == [74.0, 73.0, 72.0, 71.0, 70.0]
+    assert seen[70.0] is None and seen[74.0] is None
+    for a in (71.0, 72.0, 73.0):
+        assert seen[a] == BandStart(((0, int(a) + 1, -0.1),))
 
 
 @pytest.mark.parametrize("surface, workers, cpus, expected", [
