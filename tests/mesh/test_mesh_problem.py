@@ -110,3 +110,32 @@ def test_newton_stops_where_the_tol_no_longer_sees_it(sc):
 def test_gtol_out_of_range_names_it():
     with pytest.raises(InputError, match="gtol"):
         solver.solve_mesh(_unit(60.0), tol=1e-3, gtol=0.0)
+
+
+def test_known_levels_are_taken_not_solved_again(monkeypatch):
+    # solve_problem(known=...): a solve refined from the same first ring count as an earlier
+    # fixed-rings solve of the problem takes the levels that one solved (the band model's
+    # solve to tol, effective._solve_band_to_tol); the same seeds give the same levels, so
+    # the answer is the one of a solve from nothing, bit for bit
+    import mixwet.wetting.mesh.levels as levels
+
+    pb = chemical_problem(_unit(60.0))
+    fresh = solve_problem(pb, 1e-5, n1=8)
+    assert fresh.extra["levels"][1] > 8          # it refines past the first level set
+    solved = []
+    inner = levels.solve_level
+
+    def counted(problem, n, *a, **kw):
+        solved.append(n)
+        return inner(problem, n, *a, **kw)
+
+    monkeypatch.setattr(levels, "solve_level", counted)
+    known = {}
+    solve_problem(pb, 1e-5, rings=8, known=known)
+    assert solved == [4, 8, 16]
+    solved.clear()
+    again = solve_problem(pb, 1e-5, n1=8, known=known)
+    assert not {4, 8, 16} & set(solved) and solved
+    for k in ("base_diameter_parallel", "height", "energy", "error_estimate"):
+        assert getattr(again, k) == getattr(fresh, k), k
+    assert again.extra["levels"] == fresh.extra["levels"]

@@ -299,10 +299,15 @@ class Extrapolation:
 
 
 def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = False,
-                 extrapolate: bool = True) -> tuple[list[MeshLevel], Extrapolation]:
+                 extrapolate: bool = True, known: dict | None = None
+                 ) -> tuple[list[MeshLevel], Extrapolation]:
     """Levels n1/2, n1, 2 n1 of a started ``problem`` (n1/2, n1 without extrapolation),
     refined (:func:`.richardson.next_rings`) until the error estimate meets ``tol`` [-]
     unless ``fixed`` (the caller chose the rings).
+
+    ``known`` (ring count -> :class:`MeshLevel`): levels of this started problem solved
+    before from the same n1 (so on the same seeds: the same levels); the levels solved here
+    are added to it.
 
     Returns the levels, coarsest first, and their extrapolation.
 
@@ -313,7 +318,7 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         levels are outside the asymptotic range (:func:`.richardson.check_asymptotic`).
     """
     scene = problem.scene
-    sols = {}
+    sols = {} if known is None else known
     on_surface = problem.surface is not None
     law = problem.resolution_law
     if law == "striped" and not striped_resolved(problem.resolved_from()):
@@ -428,14 +433,18 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
 
 
 def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None = None,
-                  extrapolate: bool = True, n1: int | None = None) -> DropResult:
+                  extrapolate: bool = True, n1: int | None = None,
+                  known: dict | None = None) -> DropResult:
     """Solve a substrate model's problem to ``tol`` [-] and return its DropResult
     (``tol`` None, with ``rings``: no tolerance asked, the result counts as converged).
 
     The levels start from the preferred profile (:meth:`.problem.MeshProblem.start_kinds`)
     and, if Newton fails from it, from the other one. ``rings`` fixes the middle ring
     count (no refinement); ``n1`` overrides the first try's middle ring count (a model's
-    own resolution floor) while still refining to ``tol``.
+    own resolution floor) while still refining to ``tol``. ``known`` (start kind -> ring
+    count -> level, filled as levels are solved): a caller that solves the problem again
+    from the same first ring count, refining further, passes the same dict, and the levels
+    solved already are taken as they are (:func:`solve_levels`).
 
     Examples
     --------
@@ -458,7 +467,8 @@ def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None 
         started = problem.started(k)
         try:
             levels, ex = solve_levels(started, loop_tol, n1, fixed=rings is not None,
-                                      extrapolate=extrapolate)
+                                      extrapolate=extrapolate,
+                                      known=None if known is None else known.setdefault(k, {}))
         except ConvergenceError:
             if i == len(kinds) - 1:
                 raise

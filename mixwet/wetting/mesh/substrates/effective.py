@@ -253,10 +253,13 @@ def _solve_band_to_tol(pb, tol, extrapolate):
     per level, once per start and edge retry. The grooved main job's band (54.76 deg)
     refines from 0.035 to 0.0055 in one doubling."""
     n1 = first_rings(tol, None, extrapolate)
-    r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate)
+    known = {}
+    r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate, known=known)
     if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
         return r
-    return solve_problem(pb, tol, extrapolate=extrapolate)
+    # the refining solve takes the levels solved already where it starts from the same n1
+    same = first_rings(tol, None, extrapolate, pb) == n1
+    return solve_problem(pb, tol, extrapolate=extrapolate, known=known if same else None)
 
 
 # a coarse probe's two levels (n, 2n rings) extrapolate linearly only within this many
