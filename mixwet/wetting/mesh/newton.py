@@ -25,7 +25,7 @@ import threading
 import numpy as np
 
 from ...errors import ConvergenceError
-from .geometry import AREA, GRAVITY, VOLUME, _dot, axis_gradient, cross, in_moves, total
+from .geometry import AREA, GRAVITY, VOLUME, axis_gradient, in_moves, total
 from .wall import WallField, wall_energy, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
@@ -48,6 +48,20 @@ def _vdot(a, b):
 def _norm(a):
     """|a| as np.linalg.norm computes it (sqrt(a . a)), with the dot of :func:`_vdot`."""
     return math.sqrt(_vdot(a, a))
+
+
+def _dot_c(u, v):
+    """u . v over the first axis (coordinate-major arrays)."""
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+
+def _cross_c(u, v):
+    """u x v over the first axis (coordinate-major arrays)."""
+    out = np.empty(np.broadcast_shapes(u.shape, v.shape))
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+    return out
 
 
 _K1 = np.array([1, 2, 0])   # corner k -> k + 1 (mod 3)
@@ -74,26 +88,27 @@ class DropProblem:
         self._Dl = D[e][:, :, :2]                                  # (m, 2, 2)
         self._lrows = np.broadcast_to(e[:, :, None], (len(e), 2, 2)).ravel()
         self._lcols = np.broadcast_to(e[:, None, :], (len(e), 2, 2)).ravel()
-        # per-topology constants of the fused kernel (fixed directions D, flat substrate):
-        # corner k's pair (k+1, k+2) cross products of the move directions, and the
-        # constant parts of the gravity Hessian (see geometry.GRAVITY)
-        self._Tf = T.ravel()
         self._Dline = D[line, :2]
-        Dt = self._Dt
-        self._C = cross(Dt[:, _K1], Dt[:, _K2])                    # (M, 3, 3)
+        # per-topology constants of the fused kernel (fixed directions D, flat substrate),
+        # coordinate-major ((3 xyz, N) positions, (3 xyz, 3 corners, M) per-triangle data,
+        # so that its products run over contiguous rows): corner k's pair (k+1, k+2) cross
+        # products of the move directions, and the constant parts of the gravity Hessian
+        # (see geometry.GRAVITY)
+        self._X0c = np.ascontiguousarray(X0.T)
+        self._Dc = np.ascontiguousarray(D.T)
+        self._TT = np.ascontiguousarray(T.T)
+        self._TTf = self._TT.ravel()
+        Dtc = self._Dtc = self._Dc[:, self._TT]
+        Cc = self._Cc = _cross_c(Dtc[:, _K1], Dtc[:, _K2])          # (3 xyz, 3 r, M)
+        self._triple = _dot_c(Dtc[:, 0], Cc[:, 0])                  # D_0 . (D_1 x D_2)
         if self.bond:
-            dz = Dt[..., 2]
-            Hq = dz[:, :, None] * dz[:, None, :]
-            self._Hq = Hq + Hq * np.eye(3)[None]
-            Hnz = np.zeros((M, 3, 3))
-            Hnz[:, _K1, _K2] = self._C[..., 2]
-            Hnz[:, _K2, _K1] = self._C[..., 2]
-            self._Hnz = Hnz
-        self._triple = _dot(Dt[:, 0], self._C[:, 0])               # D_0 . (D_1 x D_2)
-        # per-corner contiguous copies for the volume projection's cubic
-        self._Tk = tuple(np.ascontiguousarray(T[:, k]) for k in range(3))
-        self._Dk = tuple(np.ascontiguousarray(Dt[:, k]) for k in range(3))
-        self._Ck = tuple(np.ascontiguousarray(self._C[:, k]) for k in range(3))
+            dz = Dtc[2]
+            Hq = dz[:, None] * dz[None]
+            self._Hqc = Hq + Hq * np.eye(3)[:, :, None]
+            Hnz = np.zeros((3, 3, M))
+            Hnz[_K1, _K2] = Cc[2]
+            Hnz[_K2, _K1] = Cc[2]
+            self._Hnzc = Hnz
         self._pattern = {}       # KKT sparsity patterns of this topology (see _kkt_solve)
         self._fused_at = None    # (s, A, Z or None, V, E_wall) of the last fused evaluation
         self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
@@ -203,48 +218,45 @@ class DropProblem:
         area, volume and gravity forms of :mod:`.geometry` (AREA, VOLUME, GRAVITY) share
         the corner gathers and the (constant) direction cross products, and the Hessian is
         built only on request. The fast path of flat and striped substrates; a test checks
-        it against :meth:`_evaluate_kernels`, the definitions, at round-off level."""
-        X = self.X0 + s[:, None] * self.D
-        XT = X[self.T]                                   # (M, 3 corners, xyz)
-        a = XT[:, 0]
-        Dt = self._Dt
+        it against :meth:`_evaluate_kernels`, the definitions, at round-off level.
+        Coordinate-major: X is (3, N), the corner data (3 xyz, 3 corners, M)."""
+        X = self._X0c + s * self._Dc
+        XT = X[:, self._TT]                              # (xyz, corner, M)
+        Dt = self._Dtc
         X1, X2 = XT[:, _K1], XT[:, _K2]                  # corners k + 1, k + 2
         e = X1 - X2                                      # e_k = X_{k+1} - X_{k+2}
-        n = cross(e[:, 1], e[:, 2])                      # (c - a) x (a - b) = (b - a) x (c - a)
-        nn = np.sqrt(_dot(n, n))
-        nh = n / nn[:, None]
-        JD = cross(Dt, e)                                # dn/ds_k = d_k x e_k
-        gA = 0.5 * _dot(nh[:, None, :], JD)
+        n = _cross_c(e[:, 1], e[:, 2])                   # (c - a) x (a - b) = (b - a) x (c - a)
+        nn = np.sqrt(_dot_c(n, n))
+        nh = n / nn
+        JD = _cross_c(Dt, e)                             # dn/ds_k = d_k x e_k
+        gA = 0.5 * _dot_c(nh[:, None], JD)               # (corner, M)
         A = E = 0.5 * nn.sum()
-        cr = cross(X1, X2)                               # X_{k+1} x X_{k+2}
-        V = _dot(a, cr[:, 0]).sum() / 6.0
-        gV = _dot(Dt, cr) / 6.0
+        cr = _cross_c(X1, X2)                            # X_{k+1} x X_{k+2}
+        V = _dot_c(XT[:, 0], cr[:, 0]).sum() / 6.0
+        gV = _dot_c(Dt, cr) / 6.0
         gt = gA
         bond = self.bond
         if bond:
-            # contiguous (M, 3) copies: einsum's and sum's short reductions run faster on
-            # them (and in a fixed order) than on the strided corner views
-            x = np.ascontiguousarray(XT[..., 0])
-            z = np.ascontiguousarray(XT[..., 2])
-            yn = np.ascontiguousarray(e[..., 1])         # y_{k+1} - y_{k+2}
-            xn = -e[..., 0]                              # x_{k+2} - x_{k+1}
-            nz = _dot(x, yn)
-            S = z.sum(1)
-            q = 0.5 * (_dot(z, z) + S * S)
+            z = XT[2]
+            yn = e[1]                                    # y_{k+1} - y_{k+2}
+            xn = -e[0]                                   # x_{k+2} - x_{k+1}
+            nz = _dot_c(XT[0], yn)
+            S = z[0] + z[1] + z[2]
+            q = 0.5 * (_dot_c(z, z) + S * S)
             Z = (nz * q).sum() / 24.0
-            gnz = Dt[..., 0] * yn + Dt[..., 1] * xn
-            gq = Dt[..., 2] * (z + S[:, None])
-            gZ = (gnz * q[:, None] + nz[:, None] * gq) / 24.0
+            gnz = Dt[0] * yn + Dt[1] * xn
+            gq = Dt[2] * (z + S)
+            gZ = (gnz * q + nz * gq) / 24.0
             E = E + bond * Z
             gt = gt + bond * gZ
-        P = X[self.line, :2]
+        P = np.ascontiguousarray(X[:2, self.line].T)
         Ew, gw, _ = wall_terms(P, self.wall, False)
         self._fused_at = (s.copy(), A, float(Z) if bond else None, V, Ew)
         E = E + Ew
         N = self.N
-        gs = np.bincount(self._Tf, weights=gt.ravel(), minlength=N)
+        gs = np.bincount(self._TTf, weights=gt.ravel(), minlength=N)
         gs[self.line] += np.einsum("ik,ik->i", gw, self._Dline)
-        gVs = np.bincount(self._Tf, weights=gV.ravel(), minlength=N)
+        gVs = np.bincount(self._TTf, weights=gV.ravel(), minlength=N)
 
         def hess(p):
             return self._hess_fused(P, p, XT, nn, nh, JD, gA,
@@ -252,27 +264,25 @@ class DropProblem:
         return E, gs, V, gVs, hess
 
     def _hess_fused(self, P, p, XT, nn, nh, JD, gA, grav):
-        """Hessian of E - p V from the intermediates of :meth:`_evaluate_fused`."""
-        C = self._C
-        M = len(XT)
-        # J_a . J_b as three outer products (einsum "mak,mbk->mab" ran 3-4x slower)
-        J0, J1, J2 = JD[..., 0], JD[..., 1], JD[..., 2]
-        JJ = J0[:, :, None] * J0[:, None, :] + J1[:, :, None] * J1[:, None, :] \
-            + J2[:, :, None] * J2[:, None, :]
-        HA = (JJ - gA[:, :, None] * gA[:, None, :] * 4.0) / nn[:, None, None]
+        """Hessian of E - p V from the intermediates of :meth:`_evaluate_fused` (built as
+        (corner p, corner q, M) blocks, handed on in the (M, p, q) triplet layout)."""
+        C = self._Cc
+        J0, J1, J2 = JD[0], JD[1], JD[2]
+        JJ = J0[:, None] * J0[None] + J1[:, None] * J1[None] + J2[:, None] * J2[None]
+        HA = (JJ - gA[:, None] * gA[None] * 4.0) / nn
         # corner pair (p, q) = (r + 1, r + 2) of C_r = d_p x d_q, all three r at once
-        t = np.einsum("mk,mrk->mr", nh, C)
-        HA[:, _K1, _K2] += t
-        HA[:, _K2, _K1] += t
-        HV = np.zeros((M, 3, 3))
-        t = np.einsum("mrk,mrk->mr", XT, C) / 6.0
-        HV[:, _K1, _K2] = t
-        HV[:, _K2, _K1] = t
+        t = _dot_c(nh[:, None], C)
+        HA[_K1, _K2] += t
+        HA[_K2, _K1] += t
+        HV = np.zeros(HA.shape)
+        t = _dot_c(XT, C) / 6.0
+        HV[_K1, _K2] = t
+        HV[_K2, _K1] = t
         Hs = 0.5 * HA - p * HV
         if self.bond:
             q, nz, gnz, gq = grav
-            HZ = (q[:, None, None] * self._Hnz + nz[:, None, None] * self._Hq
-                  + gnz[:, :, None] * gq[:, None, :] + gq[:, :, None] * gnz[:, None, :]) / 24.0
+            HZ = (q * self._Hnzc + nz * self._Hqc
+                  + gnz[:, None] * gq[None] + gq[:, None] * gnz[None]) / 24.0
             Hs = Hs + self.bond * HZ
         Hl = self._Hl_uniform if self.wall.uniform is not None else None
         if Hl is None:
@@ -281,7 +291,7 @@ class DropProblem:
                 # a homogeneous wall's Hessian blocks do not depend on the positions, and the
                 # move directions are fixed: the same blocks at every step
                 self._Hl_uniform = Hl
-        data = np.concatenate([Hs.ravel(), Hl.ravel()])
+        data = np.concatenate([Hs.transpose(2, 0, 1).ravel(), Hl.ravel()])
         return _Hess(self, data)
 
     def _line_blocks(self, Hw):
@@ -362,28 +372,31 @@ class DropProblem:
         beta = 0 does not settle. Per triangle, with A_k the corners at s and
         d_k D_k their moves (C_k = D_{k+1} x D_{k+2}), c0 = A_0 . (A_1 x A_2),
         c1 = sum_k d_k D_k . (A_{k+1} x A_{k+2}), c2 = sum_k d_{k+1} d_{k+2} A_k . C_k,
-        c3 = d_0 d_1 d_2 D_0 . C_0. Corner by corner ((M, 3) arrays): the three corner
-        cross products cost what one volume evaluation's gathers and cross product do."""
-        X = self.X0 + s[:, None] * self.D
-        T0, T1, T2 = self._Tk
-        A0, A1, A2 = X[T0], X[T1], X[T2]
-        c12, c20, c01 = cross(A1, A2), cross(A2, A0), cross(A0, A1)
-        D0, D1, D2 = self._Dk
+        c3 = d_0 d_1 d_2 D_0 . C_0. Corner by corner ((3, M) coordinate-major arrays, as in
+        :meth:`_evaluate_fused`): the three corner cross products cost what one volume
+        evaluation's gathers and cross product do."""
+        X = self._X0c + s * self._Dc
+        XT = X[:, self._TT]
+        A0, A1, A2 = XT[:, 0], XT[:, 1], XT[:, 2]
+        c12, c20, c01 = _cross_c(A1, A2), _cross_c(A2, A0), _cross_c(A0, A1)
+        Dt, C = self._Dtc, self._Cc
+        g0, g1, g2 = _dot_c(Dt[:, 0], c12), _dot_c(Dt[:, 1], c20), _dot_c(Dt[:, 2], c01)
+        T0, T1, T2 = self._TT
         if gV is None:
-            gV = (np.bincount(T0, weights=_dot(D0, c12), minlength=self.N)
-                  + np.bincount(T1, weights=_dot(D1, c20), minlength=self.N)
-                  + np.bincount(T2, weights=_dot(D2, c01), minlength=self.N)) / 6.0
+            gV = (np.bincount(T0, weights=g0, minlength=self.N)
+                  + np.bincount(T1, weights=g1, minlength=self.N)
+                  + np.bincount(T2, weights=g2, minlength=self.N)) / 6.0
         d = gV / _vdot(gV, gV)
-        d0, d1, d2 = d[T0], d[T1], d[T2]
-        C0, C1, C2 = self._Ck
+        d0, d1, d2 = d[self._TT]
         # sums by einsum, not BLAS dot: OpenBLAS threads its ddot above ~10^4 entries, and
         # on a busy machine the thread hand-off cost ~14 ms per product (measured, M = 60k)
         ein = np.einsum
-        c0 = ein("mk,mk->", A0, c12)
-        c1 = ein("m,mk,mk->", d0, D0, c12) + ein("m,mk,mk->", d1, D1, c20) \
-            + ein("m,mk,mk->", d2, D2, c01)
-        c2 = ein("m,mk,mk->", d1 * d2, A0, C0) + ein("m,mk,mk->", d2 * d0, A1, C1) \
-            + ein("m,mk,mk->", d0 * d1, A2, C2)
+        c0 = ein("m,m->", A0[0], c12[0]) + ein("m,m->", A0[1], c12[1]) \
+            + ein("m,m->", A0[2], c12[2])
+        c1 = ein("m,m->", d0, g0) + ein("m,m->", d1, g1) + ein("m,m->", d2, g2)
+        c2 = ein("m,m->", d1 * d2, _dot_c(A0, C[:, 0])) \
+            + ein("m,m->", d2 * d0, _dot_c(A1, C[:, 1])) \
+            + ein("m,m->", d0 * d1, _dot_c(A2, C[:, 2]))
         c3 = ein("m,m->", d0 * d1 * d2, self._triple)
         f0 = c0 - 6.0 * self.V0
         tol = 6.0 * _VTOL * 1e-2 * self.V0     # the cubic's own round-off, far below _VTOL
