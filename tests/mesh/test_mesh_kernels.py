@@ -181,21 +181,3 @@ def test_move_and_xyz_assemblies_are_one_form(term):
     Dflat = Dt.reshape(len(T), 9)
     blocks = np.einsum("mp,mpq,mq->mpq", Dflat, Hx, Dflat).reshape(len(T), 3, 3, 3, 3).sum((2, 4))
     assert _close(Hs, blocks)
-
-
-def test_kkt_upper_triangle_sums_are_the_triplet_sums():
-    # the QDLDL input: the upper triangle's entries summed from the KKT triplets by a 0/1
-    # CSR matrix, in triplet order: the bincount of the same triplets, to the bit
-    from mixwet.wetting.mesh.newton import _kkt_pattern
-
-    r, z, _ = cap_profile(100.0, 1.0)
-    m = build_from_profile(r, z, 8, stretch=1.4)
-    prob = DropProblem(m.X, m.D, m.T, m.line, 1.3, uniform_wall(-0.3), 1.0)
-    s = 0.01 * np.random.default_rng(3).normal(size=prob.N)
-    _, _, _, gV, hess = prob.evaluate_lazy(s)
-    H = hess(0.7)
-    vals = np.concatenate([H.data, gV, gV, np.full(H.N, 1e-3)])
-    up = _kkt_pattern(H).upper()
-    want = np.bincount(up.inv, weights=vals[up.take], minlength=up.nnz)
-    assert np.array_equal(up.summing @ vals, want)
-    assert len(up.take) < len(vals)          # the lower triangle's mirrored triplets left out

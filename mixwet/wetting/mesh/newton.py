@@ -575,7 +575,7 @@ def _ldl(pat, vals):
     place in the solver kept for this pattern and thread (a minimiser only ever uses its
     latest factorisation, and one thread runs one minimiser at a time)."""
     up = pat.upper()
-    data = up.summing @ vals
+    data = np.bincount(up.inv, weights=vals[up.take], minlength=up.nnz)
     key = (id(pat), threading.get_ident())
     hit = _LDL.get(key)
     if hit is None or hit[0] is not pat:
@@ -604,18 +604,16 @@ class _KKTPattern:
     ``nnz`` entries of (``indices``, ``indptr``), a ``size`` x ``size`` matrix;
     :meth:`upper` is the same for its upper triangle (what QDLDL reads)."""
 
-    __slots__ = ("inv", "nnz", "indices", "indptr", "size", "_upper", "take", "summing")
+    __slots__ = ("inv", "nnz", "indices", "indptr", "size", "_upper", "take")
 
     def __init__(self, inv, nnz, indices, indptr):
         self.inv, self.nnz, self.indices, self.indptr = inv, nnz, indices, indptr
         self.size = len(indptr) - 1
-        self._upper = self.take = self.summing = None
+        self._upper = self.take = None
 
     def upper(self):
         """The pattern of the upper triangle; its ``take`` lists the triplets it sums (the
-        others are the mirrored lower ones), and ``summing`` @ triplet values gives its
-        entries: a 0/1 CSR matrix whose rows add the taken triplets in their order, the
-        sums of ``np.bincount(inv, vals[take])`` to the bit at a third of its cost."""
+        others are the mirrored lower ones)."""
         if self._upper is None:
             cols = np.repeat(np.arange(self.size), np.diff(self.indptr))
             keep = self.indices <= cols
@@ -626,13 +624,6 @@ class _KKTPattern:
             up = _KKTPattern(emap[self.inv[take]], int(keep.sum()),
                              self.indices[keep], indptr)
             up.take = take
-            from scipy.sparse import csr_matrix
-
-            order = np.argsort(up.inv, kind="stable")
-            rows = np.zeros(up.nnz + 1, np.int64)
-            np.cumsum(np.bincount(up.inv, minlength=up.nnz), out=rows[1:])
-            up.summing = csr_matrix((np.ones(len(take)), take[order], rows),
-                                    shape=(up.nnz, len(self.inv)))
             self._upper = up
         return self._upper
 
