@@ -688,8 +688,11 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None,
     ``early_chord``: reuse the last factorisation as soon as an iterate's residual is below
     1e-3 (smooth energies: flat and striped walls; one factorisation fewer per level,
     measured 20-30 % off tol 1e-5 on the flat benchmark drop) instead of after two such
-    iterates (the default, kept where lines pin at groove edges: the early chord stalled an
-    explicit Cassie drop on rectangular ridges at residual 1e-5).
+    iterates, or after one reached by a Newton step that cut the residual 100-fold (the
+    default, kept where lines pin at groove edges: the early chord stalled an explicit
+    Cassie drop on rectangular ridges at residual 1e-5; the 100-fold cut, Newton's
+    quadratic range, saves the third factorisation of the grooved main job's 80-ring band
+    levels, 2.9e-1 -> 1.2e-3 -> 5.6e-7).
 
     Raises
     ------
@@ -727,12 +730,14 @@ def minimise(prob: DropProblem, s0=None, *, gtol=1e-10, maxiter=60, state=None,
                                  fallbacks=fallbacks, factorisations=nfact)
         # chord steps only where a factorisation is dear (a dense one costs less than the
         # extra iteration of the chord's linear convergence): with early_chord once this
-        # iterate's residual is below 1e-3, else once the previous one's was
+        # iterate's residual is below 1e-3, else once the previous one's was, or once this
+        # one's is after a Newton step that cut it 100-fold
         if early_chord:
             chord = chord_ok and lu is not None and res < 1e-3 and big
         else:
             chord = (ok_before and lu is not None and len(history) > 1
-                     and history[-2] < 1e-3 and big)
+                     and (history[-2] < 1e-3 or (res < 1e-3 and res < 1e-2 * history[-2]))
+                     and big)
         H = None if chord else hess(p)
         rhs = np.concatenate([-(g - p * gV), [prob.V0 - V]])
         step = None
