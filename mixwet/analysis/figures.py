@@ -424,5 +424,8 @@ def save_figures(run, out, formats=("png", "svg"), prefix: str = "") -> list[Pat
             p = out / f"{prefix}{name}.{fmt}"
             fig.savefig(p, dpi=120)
             written.append(p)
+            # the layout the first save computed serves the other formats (a constrained
+            # layout is most of a figure's drawing time)
+            fig.set_layout_engine("none")
         plt.close(fig)
     return written
