@@ -527,9 +527,7 @@ def solve_tasks(tasks, *, scheduler: Any = "serial", workers: int | None = None,
     out = [have.get(k) if k is not None else None for k in keys]
     todo = [(i, t) for i, t in enumerate(tasks) if keys[i] is None or keys[i] not in have]
     before = _chain_links(chains, len(tasks))
-    after = _chain_links(None if chains is None else chains[::-1], len(tasks))[::-1]
-    after = [None if a is None else len(tasks) - 1 - a for a in after]
-    pos = _chain_positions(chains, len(tasks))
+    after, pos = _chain_order(chains, before)
 
     def neighbour(i):
         # the solved chain neighbour a task starts from: the previous one, else the next one
@@ -622,17 +620,18 @@ def _pick(pending, chains, pos, neighbour, taken) -> int:
     return max(range(len(pending)), key=lambda k: (distance(pending[k]), -k))
 
 
-def _chain_positions(chains, n) -> list:
-    """Per task, its place in its label's chain (0, 1, ...; None: no label)."""
-    place = [None] * n
-    if chains is None:
-        return place
-    count: dict = {}
-    for i, c in enumerate(chains):
-        if c is not None:
-            place[i] = count.get(c, 0)
-            count[c] = place[i] + 1
-    return place
+def _chain_order(chains, before) -> tuple[list, list]:
+    """From the previous-task links ``before`` (:func:`_chain_links`): per task the index of
+    the next task with its label, and its place in its label's chain (0, 1, ...); None
+    where a task has no label (or no next task)."""
+    n = len(before)
+    after, place = [None] * n, [None] * n
+    for i, b in enumerate(before):
+        if b is not None:
+            after[b] = i
+        if chains is not None and chains[i] is not None:
+            place[i] = 0 if b is None else place[b] + 1
+    return after, place
 
 
 def _band_start(result):

@@ -38,7 +38,7 @@ import numpy as np
 
 __all__ = ["Term", "AREA", "VOLUME", "GRAVITY", "total", "in_moves", "in_xyz", "axis_gradient",
            "area_terms", "volume_terms", "gravity_terms", "area_s", "volume_s", "gravity_s",
-           "cross"]
+           "cross", "cross_rows", "dot_rows"]
 
 
 def cross(u, v):
@@ -51,6 +51,21 @@ def cross(u, v):
     out[..., 1] = u2 * v0 - u0 * v2
     out[..., 2] = u0 * v1 - u1 * v0
     return out
+
+
+def cross_rows(u, v):
+    """u x v over the first axis: coordinate-major (3, ...) arrays, whose components are
+    contiguous rows (the Newton kernels' and the edge flips' layout)."""
+    out = np.empty(np.broadcast_shapes(u.shape, v.shape))
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+    return out
+
+
+def dot_rows(u, v):
+    """u . v over the first axis of coordinate-major (3, ...) arrays."""
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
 
 
 def _dot(u, v):

@@ -25,7 +25,7 @@ import threading
 import numpy as np
 
 from ...errors import ConvergenceError
-from .geometry import AREA, GRAVITY, VOLUME, axis_gradient, in_moves, total
+from .geometry import AREA, GRAVITY, VOLUME, axis_gradient, cross_rows, dot_rows, in_moves, total
 from .wall import WallField, wall_energy, wall_terms
 
 __all__ = ["DropProblem", "minimise"]
@@ -48,20 +48,6 @@ def _vdot(a, b):
 def _norm(a):
     """|a| as np.linalg.norm computes it (sqrt(a . a)), with the dot of :func:`_vdot`."""
     return math.sqrt(_vdot(a, a))
-
-
-def _dot_c(u, v):
-    """u . v over the first axis (coordinate-major arrays)."""
-    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
-
-
-def _cross_c(u, v):
-    """u x v over the first axis (coordinate-major arrays)."""
-    out = np.empty(np.broadcast_shapes(u.shape, v.shape))
-    out[0] = u[1] * v[2] - u[2] * v[1]
-    out[1] = u[2] * v[0] - u[0] * v[2]
-    out[2] = u[0] * v[1] - u[1] * v[0]
-    return out
 
 
 _K1 = np.array([1, 2, 0])   # corner k -> k + 1 (mod 3)
@@ -99,8 +85,8 @@ class DropProblem:
         self._TT = np.ascontiguousarray(T.T)
         self._TTf = self._TT.ravel()
         Dtc = self._Dtc = self._Dc[:, self._TT]
-        Cc = self._Cc = _cross_c(Dtc[:, _K1], Dtc[:, _K2])          # (3 xyz, 3 r, M)
-        self._triple = _dot_c(Dtc[:, 0], Cc[:, 0])                  # D_0 . (D_1 x D_2)
+        Cc = self._Cc = cross_rows(Dtc[:, _K1], Dtc[:, _K2])          # (3 xyz, 3 r, M)
+        self._triple = dot_rows(Dtc[:, 0], Cc[:, 0])                  # D_0 . (D_1 x D_2)
         if self.bond:
             dz = Dtc[2]
             Hq = dz[:, None] * dz[None]
@@ -225,24 +211,24 @@ class DropProblem:
         Dt = self._Dtc
         X1, X2 = XT[:, _K1], XT[:, _K2]                  # corners k + 1, k + 2
         e = X1 - X2                                      # e_k = X_{k+1} - X_{k+2}
-        n = _cross_c(e[:, 1], e[:, 2])                   # (c - a) x (a - b) = (b - a) x (c - a)
-        nn = np.sqrt(_dot_c(n, n))
+        n = cross_rows(e[:, 1], e[:, 2])                   # (c - a) x (a - b) = (b - a) x (c - a)
+        nn = np.sqrt(dot_rows(n, n))
         nh = n / nn
-        JD = _cross_c(Dt, e)                             # dn/ds_k = d_k x e_k
-        gA = 0.5 * _dot_c(nh[:, None], JD)               # (corner, M)
+        JD = cross_rows(Dt, e)                             # dn/ds_k = d_k x e_k
+        gA = 0.5 * dot_rows(nh[:, None], JD)               # (corner, M)
         A = E = 0.5 * nn.sum()
-        cr = _cross_c(X1, X2)                            # X_{k+1} x X_{k+2}
-        V = _dot_c(XT[:, 0], cr[:, 0]).sum() / 6.0
-        gV = _dot_c(Dt, cr) / 6.0
+        cr = cross_rows(X1, X2)                            # X_{k+1} x X_{k+2}
+        V = dot_rows(XT[:, 0], cr[:, 0]).sum() / 6.0
+        gV = dot_rows(Dt, cr) / 6.0
         gt = gA
         bond = self.bond
         if bond:
             z = XT[2]
             yn = e[1]                                    # y_{k+1} - y_{k+2}
             xn = -e[0]                                   # x_{k+2} - x_{k+1}
-            nz = _dot_c(XT[0], yn)
+            nz = dot_rows(XT[0], yn)
             S = z[0] + z[1] + z[2]
-            q = 0.5 * (_dot_c(z, z) + S * S)
+            q = 0.5 * (dot_rows(z, z) + S * S)
             Z = (nz * q).sum() / 24.0
             gnz = Dt[0] * yn + Dt[1] * xn
             gq = Dt[2] * (z + S)
@@ -271,11 +257,11 @@ class DropProblem:
         JJ = J0[:, None] * J0[None] + J1[:, None] * J1[None] + J2[:, None] * J2[None]
         HA = (JJ - gA[:, None] * gA[None] * 4.0) / nn
         # corner pair (p, q) = (r + 1, r + 2) of C_r = d_p x d_q, all three r at once
-        t = _dot_c(nh[:, None], C)
+        t = dot_rows(nh[:, None], C)
         HA[_K1, _K2] += t
         HA[_K2, _K1] += t
         HV = np.zeros(HA.shape)
-        t = _dot_c(XT, C) / 6.0
+        t = dot_rows(XT, C) / 6.0
         HV[_K1, _K2] = t
         HV[_K2, _K1] = t
         Hs = 0.5 * HA - p * HV
@@ -378,9 +364,9 @@ class DropProblem:
         X = self._X0c + s * self._Dc
         XT = X[:, self._TT]
         A0, A1, A2 = XT[:, 0], XT[:, 1], XT[:, 2]
-        c12, c20, c01 = _cross_c(A1, A2), _cross_c(A2, A0), _cross_c(A0, A1)
+        c12, c20, c01 = cross_rows(A1, A2), cross_rows(A2, A0), cross_rows(A0, A1)
         Dt, C = self._Dtc, self._Cc
-        g0, g1, g2 = _dot_c(Dt[:, 0], c12), _dot_c(Dt[:, 1], c20), _dot_c(Dt[:, 2], c01)
+        g0, g1, g2 = dot_rows(Dt[:, 0], c12), dot_rows(Dt[:, 1], c20), dot_rows(Dt[:, 2], c01)
         T0, T1, T2 = self._TT
         if gV is None:
             gV = (np.bincount(T0, weights=g0, minlength=self.N)
@@ -394,9 +380,9 @@ class DropProblem:
         c0 = ein("m,m->", A0[0], c12[0]) + ein("m,m->", A0[1], c12[1]) \
             + ein("m,m->", A0[2], c12[2])
         c1 = ein("m,m->", d0, g0) + ein("m,m->", d1, g1) + ein("m,m->", d2, g2)
-        c2 = ein("m,m->", d1 * d2, _dot_c(A0, C[:, 0])) \
-            + ein("m,m->", d2 * d0, _dot_c(A1, C[:, 1])) \
-            + ein("m,m->", d0 * d1, _dot_c(A2, C[:, 2]))
+        c2 = ein("m,m->", d1 * d2, dot_rows(A0, C[:, 0])) \
+            + ein("m,m->", d2 * d0, dot_rows(A1, C[:, 1])) \
+            + ein("m,m->", d0 * d1, dot_rows(A2, C[:, 2]))
         c3 = ein("m,m->", d0 * d1 * d2, self._triple)
         f0 = c0 - 6.0 * self.V0
         tol = 6.0 * _VTOL * 1e-2 * self.V0     # the cubic's own round-off, far below _VTOL

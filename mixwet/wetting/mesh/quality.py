@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import cross
+from .geometry import cross, cross_rows, dot_rows
 
 __all__ = ["triangle_quality", "triangle_min_angle_deg", "equiangulate", "mesh_quality"]
 
@@ -126,27 +126,15 @@ def _has_key(skey, x):
 
 
 # equiangulation works on coordinate rows (3, N), so that its per-edge gathers and products
-# run on contiguous arrays
-
-def _dot_rows(u, v):
-    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
-
-
-def _cross_rows(u, v):
-    out = np.empty_like(u)
-    out[0] = u[1] * v[2] - u[2] * v[1]
-    out[1] = u[2] * v[0] - u[0] * v[2]
-    out[2] = u[0] * v[1] - u[1] * v[0]
-    return out
-
+# run on contiguous arrays (geometry.cross_rows, dot_rows)
 
 def _min_angle_rows(e0, e1, e2):
     """(M,) smallest interior angle [rad] of the triangles with edges e_k (rows (3, M), e_k
     opposite corner k): the angle at k is atan2(2A, -e_{k+1} . e_{k+2}) (2A = |e_1 x e_2|,
     the same at every corner), smallest where the dot product is largest: one atan2 per
     triangle."""
-    dots = np.maximum(np.maximum(-_dot_rows(e1, e2), -_dot_rows(e2, e0)), -_dot_rows(e0, e1))
-    cr = _cross_rows(e1, e2)
+    dots = np.maximum(np.maximum(-dot_rows(e1, e2), -dot_rows(e2, e0)), -dot_rows(e0, e1))
+    cr = cross_rows(e1, e2)
     return np.arctan2(np.sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]), dots)
 
 
@@ -230,9 +218,9 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
         ca, cd = Pc - Pa, Pc - Pd
         new = np.minimum(_min_angle_rows(Pd - Pc, ca, Pa - Pd),
                          _min_angle_rows(Pb - Pc, cd, Pd - Pb))
-        ref = _cross_rows(Pb - Pa, ca) + _cross_rows(Pa - Pb, Pd - Pb)
-        ok = ((_dot_rows(_cross_rows(Pd - Pa, ca), ref) > 0)
-              & (_dot_rows(_cross_rows(Pb - Pd, cd), ref) > 0)
+        ref = cross_rows(Pb - Pa, ca) + cross_rows(Pa - Pb, Pd - Pb)
+        ok = ((dot_rows(cross_rows(Pd - Pa, ca), ref) > 0)
+              & (dot_rows(cross_rows(Pb - Pd, cd), ref) > 0)
               & (new > old + gain) & (c != d))
         # the edge c-d must not exist already (a flip would duplicate it): looked up in the
         # sorted edge keys, for the candidates only
