@@ -70,3 +70,29 @@ def test_band_start_reads_only_searched_bands():
     r = r.replace(extra={"edge_stages": ((0, 647, -0.12), (40, 643, -0.124))})
     st = effective.BandStart.from_result(r)
     assert st.at(0) == (647, -0.12) and st.at(40) == (643, -0.124) and st.at(80) is None
+
+
+def test_a_coarse_probe_tries_one_start_and_a_band_solve_all(monkeypatch):
+    """A narrow band's solve tries four stretches and, with gravity, both start profiles
+    before it fails; a coarse probe (retry=False) only the first of each, since the probe
+    walk moves a failed probe instead."""
+    from mixwet.errors import ConvergenceError
+    from mixwet.wetting.mesh import levels
+
+    tried = []
+
+    def failing(started, *a, **kw):
+        tried.append((started.stretch, started.start))
+        raise ConvergenceError("forced", 0, 1.0, {})
+
+    monkeypatch.setattr(levels, "solve_levels", failing)
+    sc = _scene(77.0, 0.064)
+    a_w = 2.2e-3
+    for retry, n in ((True, 8), (False, 1)):
+        tried.clear()
+        with pytest.raises(ConvergenceError):
+            effective._solve_band(sc, 1e-3, 0.3 * a_w, a_w, rings=16, extrapolate=False,
+                                  retry=retry)
+        assert len(tried) == n
+        assert tried[0][0] == pytest.approx(effective.start_stretch_for_band(0.3 * a_w, a_w))
+    assert len({k for _, k in tried}) == 1

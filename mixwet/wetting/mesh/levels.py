@@ -434,12 +434,13 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
 
 def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None = None,
                   extrapolate: bool = True, n1: int | None = None,
-                  known: dict | None = None) -> DropResult:
+                  known: dict | None = None, other_start: bool = True) -> DropResult:
     """Solve a substrate model's problem to ``tol`` [-] and return its DropResult
     (``tol`` None, with ``rings``: no tolerance asked, the result counts as converged).
 
     The levels start from the preferred profile (:meth:`.problem.MeshProblem.start_kinds`)
-    and, if Newton fails from it, from the other one. ``rings`` fixes the middle ring
+    and, if Newton fails from it, from the other one (``other_start=False``: not; for a
+    caller with a fallback of its own). ``rings`` fixes the middle ring
     count (no refinement); ``n1`` overrides the first try's middle ring count (a model's
     own resolution floor) while still refining to ``tol``. ``known`` (start kind -> ring
     count -> level, filled as levels are solved): a caller that solves the problem again
@@ -461,7 +462,7 @@ def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None 
         raise InputError("tol", None, "a relative error in (0, 1) when rings is not given")
     n1 = first_rings(tol, rings, extrapolate, problem) if n1 is None else int(n1)
     loop_tol = math.inf if tol is None else tol
-    kinds = problem.start_kinds()
+    kinds = problem.start_kinds() if other_start else problem.start_kinds()[:1]
     for i, k in enumerate(kinds):
         # the preferred start, then the other one if Newton fails from it
         started = problem.started(k)

@@ -220,21 +220,26 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
                        gtol=gtol, maxiter=int(maxiter), record={"start_stretch": stretch})
 
 
-def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60):
+def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60,
+                retry=True):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
     from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`) when it
     is narrow; if one start fails, stretches 8 % lower and higher and then the round start
-    are tried before the ConvergenceError is passed on."""
+    are tried before the ConvergenceError is passed on. ``retry=False``: the first start
+    only (the coarse probes, which move a probe that fails instead)."""
     a = start_stretch_for_band(b, a_w)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
     # neighbouring stretches first, then the round start
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
+    if not retry:
+        starts = starts[:1]
     for i, st in enumerate(starts):
         try:
             pb = band_problem(scene, b, st, gtol=gtol, maxiter=maxiter)
             if rings is not None:
-                return solve_problem(pb, tol, rings=rings, extrapolate=extrapolate)
+                return solve_problem(pb, tol, rings=rings, extrapolate=extrapolate,
+                                     other_start=retry)
             return _solve_band_to_tol(pb, tol, extrapolate)
         except ConvergenceError:
             if i == len(starts) - 1:
@@ -358,7 +363,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
 
     a_w = cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w))
 
-    def theta_perp(b, t, rings=None):
+    def theta_perp(b, t, rings=None, retry=True):
         # coarse probes: levels n and 2n without extrapolation (the angle 2 raw_2n - raw_n,
         # linear in h), not n/2, n, 2n: the n/2 = 4-ring level of a rivulet is outside
         # the asymptotic range (measured at b = 0.35 a_W: 38.5 deg against 121.8 and 123.1
@@ -372,7 +377,8 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         # by more than _COARSE_JUMP_DEG are solved again on 2n and 4n rings, and if those
         # still do, the finest level's raw angle is the probe's
         for n in (rings, 2 * rings):
-            r = _solve_band(scene, t, b, a_w, **dict(options, rings=n, extrapolate=False))
+            r = _solve_band(scene, t, b, a_w, **dict(options, rings=n, extrapolate=False),
+                            retry=retry)
             raw = r.extra["raw"]["contact_angle_perpendicular"]
             if abs(raw[-1] - raw[-2]) <= _COARSE_JUMP_DEG:
                 return r.contact_angle_perpendicular, r
@@ -395,7 +401,8 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
     else:
         # walk the band in from a_W (a probe below the limit tightens the bracket from above);
         # a probe the mesh cannot solve (a rivulet too narrow for the ring mesh: invalid
-        # triangles) is retried halfway back towards the last solved width, twice
+        # triangles) is retried halfway back towards the last solved width, twice; its first
+        # try is from the first start only (moving the probe is the cheaper retry)
         f_lo = f_hi
         th_inf = rivulet_limit_deg(th_w)
         rivulet = th_inf is not None and lim >= th_inf
@@ -403,7 +410,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             lo = frac * a_w
             for attempt in range(3):
                 try:
-                    f_lo = theta_perp(lo, 1e-3, rings=16)[0] - lim
+                    f_lo = theta_perp(lo, 1e-3, rings=16, retry=attempt > 0)[0] - lim
                     break
                 except ConvergenceError:
                     if attempt == 2:
@@ -434,7 +441,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         for it in range(0 if deposited else 40):  # noqa: B007  (regula falsi (Illinois) in b)
             b_new = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             try:
-                f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
+                f_new = theta_perp(b_new, 1e-3, rings=16, retry=False)[0] - lim
                 coarse.append((b_new, f_new))
             except ConvergenceError:
                 # a probe the coarse mesh cannot solve: bisect the bracket instead, once; if
@@ -442,7 +449,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
                 # not depend on the start being accurate)
                 b_new = 0.5 * (lo + hi)
                 try:
-                    f_new = theta_perp(b_new, 1e-3, rings=16)[0] - lim
+                    f_new = theta_perp(b_new, 1e-3, rings=16, retry=False)[0] - lim
                     coarse.append((b_new, f_new))
                 except ConvergenceError:
                     b_star = b_new
