@@ -19,6 +19,7 @@ Flagged concentrations are ringed in red on the deviation figures.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -262,10 +263,10 @@ def _display_mesh(V, F, cells: int = 40):
     key = np.floor((V - lo) / h).astype(np.int64)
     # the contact line (edges of one triangle) stays as it is: its vertices get own cells
     E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), 1)
-    e, ne = np.unique(E, axis=0, return_counts=True)
-    line = np.unique(e[ne == 1])
+    _, first, ne = np.unique(_row_keys(E), return_index=True, return_counts=True)
+    line = np.unique(E[first[ne == 1]])
     key[line] = -1 - np.stack([line, line, line], 1)
-    _, inv, cnt = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    _, inv, cnt = np.unique(_row_keys(key), return_inverse=True, return_counts=True)
     inv = inv.ravel()
     Vc = np.zeros((len(cnt), 3))
     np.add.at(Vc, inv, V)
@@ -273,8 +274,21 @@ def _display_mesh(V, F, cells: int = 40):
     Fc = inv[F]
     keep = (Fc[:, 0] != Fc[:, 1]) & (Fc[:, 1] != Fc[:, 2]) & (Fc[:, 0] != Fc[:, 2])
     Fc = Fc[keep]
-    _, first = np.unique(np.sort(Fc, 1), axis=0, return_index=True)
+    _, first = np.unique(_row_keys(np.sort(Fc, 1)), return_index=True)
     return Vc, Fc[np.sort(first)]
+
+
+def _row_keys(A):
+    """One int64 per row of the integer array A (M, k), in the rows' lexicographic order
+    (np.unique on these is np.unique(A, axis=0) without its slow sort of row records)."""
+    A = A - A.min(0)
+    span = [int(v) + 1 for v in A.max(0)]
+    if math.prod(span) >= 2 ** 62:
+        raise ValueError("row keys would overflow int64")
+    key = A[:, 0].astype(np.int64)
+    for c in range(1, A.shape[1]):
+        key = key * span[c] + A[:, c]
+    return key
 
 
 def fig_drop_profiles(run, percents=None, side: str = "sim"):
@@ -393,7 +407,8 @@ FIGURES = {
 }
 
 
-def save_figures(run, out, formats=("png", "svg"), prefix: str = "") -> list[Path]:
+def save_figures(run, out, formats=("png", "svg"), prefix: str = "",
+                 workers: int = 1) -> list[Path]:
     """Draw every figure of the seed's set and write it in each format.
 
     Parameters
@@ -405,27 +420,62 @@ def save_figures(run, out, formats=("png", "svg"), prefix: str = "") -> list[Pat
         File formats for ``Figure.savefig`` (default PNG and SVG).
     prefix : str
         File-name prefix.
+    workers : int
+        Processes that draw the figures, >= 1 (default 1: this one). More than one draws
+        them in forked processes (one figure at a time each; where the platform cannot fork,
+        in this process); the files are the same either way.
 
     Returns
     -------
     list of Path
-        The files written.
+        The files written, in the order of ``FIGURES`` and ``formats``.
     """
+    import multiprocessing as mp
+
+    from ..errors import InputError
     from ..io.render import check_image_format
 
     formats = [check_image_format("formats", f) for f in formats]   # before any file is drawn
-    plt = _plt()
+    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+        raise InputError("workers", workers, "an integer >= 1")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    names = list(FIGURES)
+    job = (run, out, tuple(formats), prefix)
+    if int(workers) == 1 or "fork" not in mp.get_all_start_methods():
+        return [p for name in names for p in _draw(job, name)]
+    global _JOB
+    _plt()    # imported once here, inherited by the forked processes
+    _JOB = job
+    try:
+        with mp.get_context("fork").Pool(min(int(workers), len(names))) as pool:
+            # the costliest figure first (the 3-D drop views), then the others as a process frees
+            order = sorted(names, key=lambda n: n != "drop_profiles")
+            done = dict(zip(order, pool.map(_draw_forked, order, chunksize=1), strict=True))
+    finally:
+        _JOB = None
+    return [p for name in names for p in done[name]]
+
+
+_JOB = None   # what a forked figure process draws (save_figures)
+
+
+def _draw_forked(name):
+    return _draw(_JOB, name)
+
+
+def _draw(job, name) -> list[Path]:
+    """Draw figure ``name`` of ``job`` = (run, out, formats, prefix) and save it in each format."""
+    run, out, formats, prefix = job
+    plt = _plt()
+    fig = FIGURES[name](run)
     written = []
-    for name, fn in FIGURES.items():
-        fig = fn(run)
-        for fmt in formats:
-            p = out / f"{prefix}{name}.{fmt}"
-            fig.savefig(p, dpi=120)
-            written.append(p)
-            # the layout the first save computed serves the other formats (a constrained
-            # layout is most of a figure's drawing time)
-            fig.set_layout_engine("none")
-        plt.close(fig)
+    for fmt in formats:
+        p = out / f"{prefix}{name}.{fmt}"
+        fig.savefig(p, dpi=120)
+        written.append(p)
+        # the layout the first save computed serves the other formats (a constrained
+        # layout is most of a figure's drawing time)
+        fig.set_layout_engine("none")
+    plt.close(fig)
     return written

@@ -7,6 +7,7 @@ Every solved drop goes, as it completes, to the checkpoint store
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
 
@@ -176,7 +177,10 @@ def run(args) -> int:
         matplotlib.use("Agg")
         from ..analysis.figures import save_figures
 
-        written += save_figures(run_, out, formats=formats)
+        # the figures drawn by as many processes as the drops, unless one was asked for
+        serial = str(args.scheduler).lower() in ("serial", "none")
+        written += save_figures(run_, out, formats=formats,
+                                workers=1 if serial else (args.workers or os.cpu_count() or 1))
     text = summarize(tab)
     (out / "summary.txt").write_text(text + "\n")
     written.append(out / "summary.txt")

@@ -11,6 +11,7 @@ import pytest  # noqa: E402
 from mixwet.analysis import figures  # noqa: E402
 from mixwet.analysis.deviations import run_deviations  # noqa: E402
 from mixwet.cli import main  # noqa: E402
+from mixwet.errors import InputError  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -46,6 +47,13 @@ def test_save_figures(tmp_path, run):
     assert len(files) == 2 * len(figures.FIGURES)
     assert all(p.stat().st_size > 1000 for p in files)
     assert (tmp_path / "deviation.svg").read_text().lstrip().startswith("<?xml")
+    # drawn by two processes: the same files, listed in the same order
+    two = figures.save_figures(run, tmp_path / "two", formats=("png",), workers=2)
+    assert [p.name for p in two] == [p.name for p in files if p.suffix == ".png"]
+    for p in two:
+        assert p.read_bytes() == (tmp_path / p.name).read_bytes()
+    with pytest.raises(InputError, match="workers"):
+        figures.save_figures(run, tmp_path, workers=0)
 
 
 def test_cli_main_job(tmp_path, capsys):
