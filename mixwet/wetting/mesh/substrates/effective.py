@@ -696,6 +696,11 @@ def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
 
 
 
+# the first step of an edge search at most this many edges: a refined stage's answer lay
+# 2-7 edges from the coarser stage's in the grooved main job, so a drop without a neighbour's
+# start needs one step, not two, where the first step's slope is right
+_FIRST_STEP_EDGES = 8
+
 # the angle across must fall as the band widens; a rise between solved edges larger than
 # the angle's own measurement scatter (~0.1 deg at tol 1e-4, see the tests) means the solves
 # are not points of one branch, and "the smallest edge below the limit" is not defined
@@ -759,13 +764,13 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
     # edge of the other sign nearest the root (from the slope of the last two solves on this
     # side, or the given slope at first): the angle across is close to linear over a few edges,
     # so the step usually lands on one of the two edges of the answer. At least 1 edge, at
-    # most 4 times the previous step
+    # most 4 times the previous step (the first: _FIRST_STEP_EDGES)
     def step_from(j_last, f_last, prev_j, prev_f, prev_step):
         sl = (f_last - prev_f) / (j_last - prev_j) if prev_j is not None else slope
         if sl is None or not sl < 0:
             return max(1, 2 * prev_step)
         want = math.ceil(abs(f_last / sl) - 1e-9)
-        return int(min(max(1, want), max(4, 4 * prev_step)))
+        return int(min(max(1, want), max(_FIRST_STEP_EDGES, 4 * prev_step)))
 
     step, prev = 0, (None, None)
     if f0 <= 0:
@@ -826,3 +831,4 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
              + " deg)")
     return hi, vals[hi][1], (f"edge {hi}: {fhi + lim:.5g} deg <= limit {lim:.5g} < "
                              f"{flo + lim:.5g} deg at edge {lo} ({len(vals)} solves)")
+
