@@ -46,7 +46,8 @@ def test_refined_edge_meets_tol_and_a_start_changes_only_the_path(monkeypatch):
         e = r.extra
         # on 10/20/40 rings the angle across is known to ~2.7 deg, 0.12 deg per edge: the
         # edge is uncertain by ~22 edges (3 % > tol); the doubled set decides it
-        assert e["pinning"] == "Gibbs limit" and [s[0] for s in e["edge_stages"]] == [0, 40]
+        assert e["pinning"] == "Gibbs limit"
+        assert [s[0] for s in e["edge_stages"]] == [effective.COARSE_STAGE, 0, 40]
         assert r.converged and r.error_estimate <= TOL
         assert r.error_estimate == pytest.approx(e["mesh_error_estimate"]
                                                  + e["band_edge"]["estimate"], rel=1e-12)

@@ -61,7 +61,7 @@ from ..levels import first_rings, solve_problem
 from ..problem import MeshProblem
 from ..wall import striped_wall
 
-__all__ = ["BandStart", "groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
+__all__ = ["BandStart", "COARSE_STAGE", "groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
            "wicks", "wicking_result", "rivulet_limit_deg", "start_stretch_for_band", "band_wall",
            "band_problem"]
 
@@ -291,25 +291,30 @@ def _coarse_close(coarse, pitch) -> bool:
     return abs(f2 * (b2 - b1) / (f2 - f1)) < _COARSE_EDGES * pitch
 
 
+COARSE_STAGE = -1   # the level set recorded for the coarse probes in BandStart.stages
+
+
 @dataclass(frozen=True)
 class BandStart:
     """Where a neighbouring drop's pinning edge was: the start of the edge search.
 
     ``stages`` holds, per stage of the edge decision, ``(level_set, edge, slope)``: the
     fixed middle ring count of the stage's band solves (0 for the first stage, whose solves
-    run to tol), the edge index j of its answer (band half-width j pitch + the edge offset)
-    and the angle across per edge there [deg] (negative). Read from a result by
-    :meth:`from_result`. The edge search answers the smallest edge whose angle across is at
-    most the limit; a start only changes which edges it solves on the way, so a sweep that
-    passes the previous composition's start gets the answers of one that does not. Only the
-    refined stages use it (:func:`solve_grooved_effective`): their start is this drop's
-    previous-stage edge moved as the neighbour's answer moved between the same stages.
+    run to tol; COARSE_STAGE = -1 for the coarse probes, whose "answer" is the edge of their
+    root), the edge index j of its answer (band half-width j pitch + the edge offset)
+    and the angle across per edge there [deg] (negative; the coarse probes' slope, 0 if
+    none). Read from a result by :meth:`from_result`. The edge search answers the smallest
+    edge whose angle across is at most the limit; a start only changes which edges it solves
+    on the way, so a sweep that passes the previous composition's start gets the answers of
+    one that does not. Each stage's search (:func:`solve_grooved_effective`) starts at this
+    drop's previous-stage edge (the first: its coarse root's) moved as the neighbour's answer
+    moved between the same stages.
 
     Examples
     --------
     >>> BandStart.from_result(None) is None
     True
-    >>> BandStart(((0, 647, -0.12), (40, 643, -0.12))).at(40)
+    >>> BandStart(((-1, 638, -0.12), (0, 647, -0.12), (40, 643, -0.12))).at(40)
     (643, -0.12)
     """
 
@@ -345,8 +350,8 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
     The driver of this model: every solve is a band problem (:func:`band_problem`) solved
     by the level loop (:func:`..levels.solve_problem`); ``rings``, ``extrapolate``, ``gtol``
     and ``maxiter`` as :func:`..solver.solve_mesh`. ``start`` (:class:`BandStart`, e.g. of
-    the previous composition in a sweep) starts the refined stages of the edge search where
-    the neighbour's moved (the first stage always starts at the coarse probes' root). Returns the
+    the previous composition in a sweep) starts each stage of the edge search where the
+    neighbour's moved from its previous stage (the first: from its coarse probes' root). Returns the
     DropResult of the chosen band with ``extra`` holding the band half-width, the Wenzel
     angle and beta, and ``edge_stages`` (the :class:`BandStart` of this drop).
     """
@@ -492,12 +497,19 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         slope = None
         if len(near) == 2 and near[0][0] != near[1][0]:
             slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
-        j, r, search = _edge_search(at_edge, lim, j0, j_min, j_max, scene,
+        # start: the coarse root's edge, moved as the neighbour's answer moved from its own
+        # coarse root (the coarse levels put the root 4-10 edges off, alike for neighbours)
+        j_first, prev = j0, None if start is None else start.at(COARSE_STAGE)
+        nxt = None if start is None else start.at(0)
+        if prev is not None and nxt is not None:
+            j_first = min(max(j0 + nxt[0] - prev[0], j_min), j_max)
+        j, r, search = _edge_search(at_edge, lim, j_first, j_min, j_max, scene,
                                     slope if slope is not None and slope < 0 else None,
                                     noise=_angle_error)
         refinement = "edge search: " + search
         band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges))
-        stages = [(0, j, edges[j][0] - edges[j - 1][0])]
+        stages = [(COARSE_STAGE, j0, slope if slope is not None else 0.0),
+                  (0, j, edges[j][0] - edges[j - 1][0])]
         # the angle across converges more slowly than the outputs (O(h), and pre-asymptotic
         # while the mesh does not resolve the pinning step): where the edge is uncertain by
         # more than tol allows and one doubling of the rings is predicted to bring it within
@@ -508,9 +520,9 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
                 break
             slope_j = edges[j][0] - edges[j - 1][0]
             # start: this edge, or this edge moved as the neighbour's answer moved between
-            # the same two stages (the first stage always starts at the coarse root: a
-            # neighbour's edge far from this drop's made the search solve edges far from the
-            # answer, whose scatter failed its monotonicity check)
+            # the same two stages (never the neighbour's edge itself: one far from this
+            # drop's made the search solve edges far from the answer, whose scatter failed
+            # its monotonicity check)
             j_start, prev = j, None if start is None else start.at(stages[-1][0])
             nxt = None if start is None else start.at(n_next)
             if prev is not None and nxt is not None:
