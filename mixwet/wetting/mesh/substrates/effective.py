@@ -518,7 +518,9 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             n_next = _refined_level_set(edges[j], edges[j - 1], lim, band, tol_asked)
             if n_next is None:
                 break
-            slope_j = edges[j][0] - edges[j - 1][0]
+            # the first step's slope: the coarse probes' (a difference over many edges; the
+            # angles' one-edge differences scatter by up to 3x between neighbours)
+            slope_j = slope if slope is not None and slope < 0 else edges[j][0] - edges[j - 1][0]
             # start: this edge, or this edge moved as the neighbour's answer moved between
             # the same two stages (never the neighbour's edge itself: one far from this
             # drop's made the search solve edges far from the answer, whose scatter failed
@@ -527,7 +529,6 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             nxt = None if start is None else start.at(n_next)
             if prev is not None and nxt is not None:
                 j_start = min(max(j + nxt[0] - prev[0], j_min), j_max)
-                slope_j = nxt[1]
             kept = (level_set, edges)
             level_set, edges = n_next, {}
             try:
