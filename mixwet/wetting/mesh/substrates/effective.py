@@ -731,8 +731,9 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
 
     ``at_edge(j)`` -> (theta_perp [deg], DropResult). theta_perp falls as the band widens, so
     the answer is the j with f(j) = theta_perp - lim <= 0 < f(j - 1). The bracket is found by
-    steps from j0 of 1.3 times the predicted distance to the root (``slope`` [deg per edge],
-    from the coarse probes, for the first step; then the slope of the last two solves), the
+    steps from j0 to the predicted edge of the other sign (``slope`` [deg per edge], from the
+    coarse probes, for the first step, of at most _FIRST_STEP_EDGES; then the slope of the
+    last two solves, each step at most 4 times the previous one), the
     root by regula falsi on the index (safeguarded by bisection), so the probes depend on the
     signs and sizes of f only, never on which probe of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
     (j + 1, then j - 1); the returned band is checked: f(j) <= 0 < f(j - 1), both solved, and
