@@ -21,7 +21,7 @@ from ..errors import ClusterError, ConvergenceError, InputError, MixwetError
 __all__ = ["parallel_map", "iter_map", "sweep", "sweep_points", "sweep_store"]
 
 _LOCAL = ("local", "processes")
-_SERIAL = ("serial", "none")
+SERIAL = ("serial", "none")   # the scheduler names that run in this process
 MAX_CHUNK = 32          # points per task at most: what a killed run can lose per worker
 DASK_RETRIES = 3        # resubmissions of a task whose workers kept dying
 
@@ -154,7 +154,7 @@ def _kind(scheduler) -> str:
         s = scheduler.lower()
         if s in _LOCAL:
             return "local"
-        if s in _SERIAL:
+        if s in SERIAL:
             return "serial"
         if s == "threads":
             return "threads"

@@ -176,9 +176,10 @@ def run(args) -> int:
 
         matplotlib.use("Agg")
         from ..analysis.figures import save_figures
+        from ..analysis.sweep import SERIAL
 
         # the figures drawn by as many processes as the drops, unless one was asked for
-        serial = str(args.scheduler).lower() in ("serial", "none")
+        serial = str(args.scheduler).lower() in SERIAL
         written += save_figures(run_, out, formats=formats,
                                 workers=1 if serial else (args.workers or os.cpu_count() or 1))
     text = summarize(tab)

@@ -88,7 +88,7 @@ def test_a_coarse_probe_tries_one_start_and_a_band_solve_all(monkeypatch):
 
     monkeypatch.setattr(levels, "solve_levels", failing)
     sc = _scene(77.0, 0.064)
-    a_w = 2.2e-3
+    a_w = 2.2e-3   # a 9 uL drop's base radius scale [m]; the forced failures do not use it
     for retry, n in ((True, 8), (False, 1)):
         tried.clear()
         with pytest.raises(ConvergenceError):

@@ -333,6 +333,20 @@ class BandStart:
                 return int(j), float(sl)
         return None
 
+    def moved(self, j, frm, to, lo, hi) -> int:
+        """Edge ``j`` of this drop's stage ``frm`` moved as the neighbour's answer moved from
+        its stage ``frm`` to ``to``, kept within [lo, hi]; ``j`` where either is missing
+        (never the neighbour's edge itself: one far from this drop's made a search solve
+        edges far from the answer, whose scatter failed its monotonicity check).
+
+        >>> BandStart(((-1, 638, 0.0), (0, 647, -0.12))).moved(635, -1, 0, 600, 700)
+        644
+        >>> BandStart(((0, 647, -0.12),)).moved(635, -1, 0, 600, 700)
+        635
+        """
+        a, b = self.at(frm), self.at(to)
+        return j if a is None or b is None else min(max(j + b[0] - a[0], lo), hi)
+
 
 def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e-10,
                             maxiter=60, start=None):
@@ -499,10 +513,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
         # start: the coarse root's edge, moved as the neighbour's answer moved from its own
         # coarse root (the coarse levels put the root 4-10 edges off, alike for neighbours)
-        j_first, prev = j0, None if start is None else start.at(COARSE_STAGE)
-        nxt = None if start is None else start.at(0)
-        if prev is not None and nxt is not None:
-            j_first = min(max(j0 + nxt[0] - prev[0], j_min), j_max)
+        j_first = j0 if start is None else start.moved(j0, COARSE_STAGE, 0, j_min, j_max)
         j, r, search = _edge_search(at_edge, lim, j_first, j_min, j_max, scene,
                                     slope if slope is not None and slope < 0 else None,
                                     noise=_angle_error)
@@ -521,14 +532,9 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
             # the first step's slope: the coarse probes' (a difference over many edges; the
             # angles' one-edge differences scatter by up to 3x between neighbours)
             slope_j = slope if slope is not None and slope < 0 else edges[j][0] - edges[j - 1][0]
-            # start: this edge, or this edge moved as the neighbour's answer moved between
-            # the same two stages (never the neighbour's edge itself: one far from this
-            # drop's made the search solve edges far from the answer, whose scatter failed
-            # its monotonicity check)
-            j_start, prev = j, None if start is None else start.at(stages[-1][0])
-            nxt = None if start is None else start.at(n_next)
-            if prev is not None and nxt is not None:
-                j_start = min(max(j + nxt[0] - prev[0], j_min), j_max)
+            # start: this edge, moved as the neighbour's answer moved between the same stages
+            j_start = j if start is None else start.moved(j, stages[-1][0], n_next, j_min,
+                                                          j_max)
             kept = (level_set, edges)
             level_set, edges = n_next, {}
             try:
