@@ -112,21 +112,23 @@ def _solves(path):
                 continue
             k = (float(row["theta"]), float(row["bond"]), int(row["n1"]))
             e = by.setdefault(k, {"vertices": [int(v) for v in row["vertices"].split("/")],
-                                  "raw": {}, "true": {}})
+                                  "raw": {}, "ref": {}})
             e["raw"][row["key"]] = [float(row[f"raw{i}"]) for i in range(3)]
-            e["true"][row["key"]] = float(row["true"])
+            e["ref"][row["key"]] = float(row["ref"])
     return by
 
 
 def _estimate_of(n1, sol, calibrated=True):
-    """The flat substrate's error estimate [-] of one solve recomputed from its raw levels
-    with mixwet's own functions (mixwet.wetting.mesh.richardson)."""
+    """The flat substrate's error estimate [-] of one solve and the worst true relative
+    error of its outputs (KEYS), both recomputed from its raw levels with mixwet's own
+    functions (mixwet.wetting.mesh.richardson)."""
     ns = [n1 // 2, n1, 2 * n1]
     rows = [{"vals": {k: v[i] for k, v in sol["raw"].items()},
              "hex": nv == 1 + 3 * n * (n + 1)}
             for i, (n, nv) in enumerate(zip(ns, sol["vertices"], strict=True))]
     keys, best, err_vec, _ = extrapolate_levels(rows, ns, True, calibrated=calibrated)
-    return estimate(keys, best, err_vec)
+    true = max(abs(best[keys.index(k)] / sol["ref"][k] - 1.0) for k in KEYS)
+    return estimate(keys, best, err_vec), true
 
 
 def fit(path):
@@ -139,8 +141,8 @@ def fit(path):
     by = _solves(path)
     ratio = {}
     for (th, bo, n1), sol in sorted(by.items()):
-        E = _estimate_of(n1, sol)
-        ratio[(th, bo, n1)] = (max(sol["true"].values()) / E, E)
+        E, true = _estimate_of(n1, sol)
+        ratio[(th, bo, n1)] = (true / E, E)
     r = np.array([v[0] for v in ratio.values()])
     print(f"{path}: {len(r)} solves, true/estimate median {np.median(r):.3f}, "
           f"max {r.max():.3f}, above 1: {int((r > 1).sum())}")

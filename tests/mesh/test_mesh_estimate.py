@@ -59,3 +59,27 @@ def test_estimate_bounds_error_gravity(theta, volume):
     err = _worst_error(r, ref)
     assert r.converged and r.error_estimate <= 1e-4
     assert err <= r.error_estimate, (err, r.error_estimate)
+
+
+@pytest.mark.parametrize("theta, bond", [(30.0, 0.0), (60.0, 0.0), (60.0, 1.0)])
+def test_apex_height_fitted_with_its_log_term(theta, bond):
+    # the apex height is a point value whose raw error goes as h^2 (a + b ln n): from n1 = 16
+    # on it is fitted to (1, h^2, h^2 ln h), which on these held-out scenes is at least 5x
+    # closer to the reference than the h^2 extrapolation of its two finer levels (exact cap
+    # at theta = 60, n1 = 32: 6.1e-7 against 7.1e-6), and the estimate still bounds it
+    sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=bond,
+               gravity=1.0)
+    if bond == 0.0:
+        ref = float(cap_geometry(1.0, theta)["height"])
+    else:
+        ref = solve_axisym(sc, tol=1e-11).height
+    r = solve_mesh(sc, rings=32)
+    raw = r.extra["raw"]["height"]
+    h2 = (4.0 * raw[2] - raw[1]) / 3.0
+    err = abs(r.height / ref - 1.0)
+    assert err <= 0.2 * abs(h2 / ref - 1.0), (err, abs(h2 / ref - 1.0))
+    assert err <= r.error_estimate
+    # below 16 rings the coarsest level is not in the log law's range: the h^2 value stays
+    r8 = solve_mesh(sc, rings=8)
+    raw8 = r8.extra["raw"]["height"]
+    assert r8.height == pytest.approx((4.0 * raw8[2] - raw8[1]) / 3.0, rel=1e-14)

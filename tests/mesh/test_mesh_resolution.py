@@ -96,15 +96,12 @@ def test_resolution_shrinks_with_looser_tol():
 @pytest.mark.parametrize("theta, bond", [(30.0, 0.0), (90.0, 1.0), (145.0, 3.0)])
 @pytest.mark.parametrize("tol", [1e-2, 1e-3, 1e-4, 1e-5])
 def test_plan_is_the_smallest_meeting_the_law(theta, bond, tol):
-    # the law aims at tol / 1.25 up to 24 rings, tol / 1.6 beyond (its fit's range)
-    def margin(m):
-        return 1.25 if m <= 24 else 1.6
-
+    # the law aims at tol / 1.25
     n = plan_rings(tol, theta, bond)
     assert n % 2 == 0 and n >= 4
-    assert margin(n) * predicted_estimate(n, theta, bond) <= tol or n == 128
+    assert 1.25 * predicted_estimate(n, theta, bond) <= tol or n == 128
     if n > 4:
-        assert margin(n - 2) * predicted_estimate(n - 2, theta, bond) > tol
+        assert 1.25 * predicted_estimate(n - 2, theta, bond) > tol
 
 
 def test_next_rings_aims_at_tol_and_at_most_doubles():

@@ -35,42 +35,40 @@ _MIN_RINGS = 20
 _RICH_C, _RICH_P = 1.5 * 9e-5 * 8 ** 3.3, 3.3
 
 # Calibrated law of the error estimate E(n1) ~ A n1^-4 + B n1^-2 (levels n1/2, n1, 2 n1;
-# the n^-4 term is the pre-asymptotic part, the n^-2 one the apex height's remainder),
-# fitted per (theta, Bo) in log space on n1 = 4..32 (benchmarks/calibrate_mesh_estimate.py
-# --fit, flat substrate, V = 1, 30 scenes at theta 20-150 deg, Bo 0, 1, 5; within a factor
-# 1.75 of the estimate it predicts at 26 scenes, 2.0-2.5 at 150 deg, 3.3 at Bo 5 and 20-40
-# deg). Rows: theta [deg]; columns (A, B) at Bo = 0, 1, 5.
+# the n^-4 term is the pre-asymptotic part, the n^-2 one what the h^2 law leaves of the
+# outputs' remainders), fitted per (theta, Bo) in log space on n1 = 4..48
+# (benchmarks/calibrate_mesh_estimate.py --fit, flat substrate, V = 1, 30 scenes at theta
+# 20-150 deg, Bo 0, 1, 5; within a factor 1.75 of the estimate it predicts at 21 scenes,
+# 1.9-2.4 at 130-150 deg, 3.3-4.0 at Bo 5 and 20-40 deg). Rows: theta [deg]; columns
+# (A, B) at Bo = 0, 1, 5.
 _LAW_THETA = np.array([20.0, 40.0, 50.0, 70.0, 80.0, 100.0, 110.0, 130.0, 140.0, 150.0])
 _LAW_BOND = np.array([0.0, 1.0, 5.0])
-_LAW_A = np.array([[1.3, 0.877, 3.04],
-                   [1.42, 1.11, 2.11],
-                   [1.52, 1.2, 1.12],
-                   [1.81, 1.38, 1.14],
-                   [2, 1.47, 1.19],
-                   [9.89, 9.61, 1.16],
-                   [8.85, 5.54, 1.28],
-                   [20.4, 20.5, 0.921],
-                   [41.9, 19.6, 13.8],
-                   [116, 69.2, 4.91]])
-_LAW_B = np.array([[0.0082, 0.00689, 0.0131],
-                   [0.011, 0.0075, 0.00242],
-                   [0.0132, 0.00909, 0.00296],
-                   [0.0207, 0.014, 0.00344],
-                   [0.0268, 0.0176, 0.00372],
-                   [0.0628, 0.0277, 0.00363],
-                   [0.107, 0.0596, 0.00421],
-                   [0.334, 0.245, 0.0291],
-                   [0.382, 0.413, 0.182],
-                   [0.772, 0.273, 0.588]])
+_LAW_A = np.array([[1.56, 1.13, 3.98],
+                   [1.8, 1.37, 2.36],
+                   [1.98, 1.52, 1.26],
+                   [2.55, 1.9, 1.28],
+                   [2.94, 2.12, 1.34],
+                   [10.7, 9.71, 1.27],
+                   [10.1, 5.98, 1.42],
+                   [25.3, 27.3, 1.3],
+                   [34.9, 22.8, 16.9],
+                   [167, 76.2, 7.97]])
+_LAW_B = np.array([[0.00372, 0.00325, 0.00288],
+                   [0.00472, 0.00334, 0.00103],
+                   [0.00557, 0.00388, 0.00189],
+                   [0.0085, 0.00561, 0.00212],
+                   [0.0114, 0.00705, 0.00221],
+                   [0.0528, 0.0268, 0.00226],
+                   [0.0879, 0.0536, 0.00269],
+                   [0.251, 0.153, 0.0219],
+                   [0.512, 0.349, 0.136],
+                   [0.464, 0.212, 0.503]])
 # the plan aims at tol / margin (the law is a fit: a plan that misses re-plans). Up to
 # n1 = 24: vertices solved over tol 1e-3 and 1e-4 on the calibration grid (30 scenes) and
 # the held-out one (12): margin 1.5 1.08e6 and 1.87e5 (1 miss), 1.25 0.96e6 and 1.64e5
-# (7 misses), 1.0 0.87e6 and 2.18e5 (19 misses). Beyond, the law (fitted on n1 <= 32)
-# under-predicts the estimate by 1.07-1.39 at n1 = 32 and 1.03-1.67 at 48 (theta 30, 60,
-# 90 deg, Bo 0 and 1), where a miss re-solves levels of 10^4-10^5 vertices
+# (7 misses), 1.0 0.87e6 and 2.18e5 (19 misses). Beyond, on the held-out grid (theta 30,
+# 60, 90 deg, Bo 0, 1, 1.59) the estimate over the law is 0.47-1.14 at n1 = 24-48
 _PLAN_MARGIN = 1.25
-_PLAN_MARGIN_BEYOND = 1.6
-_PLAN_MARGIN_RINGS = 24
 
 
 # Law of the error estimate on stripes whose edge smoothing the coarsest level resolves,
@@ -85,8 +83,6 @@ _STRIPE_B = 0.06
 _STRIPE_MIN_RINGS = 8
 
 
-def _margin(n: int) -> float:
-    return _PLAN_MARGIN if n <= _PLAN_MARGIN_RINGS else _PLAN_MARGIN_BEYOND
 _MIN_PLAN_RINGS = 4
 
 
@@ -110,7 +106,7 @@ def predicted_estimate(n1: int, theta_deg: float, bond: float) -> float:
     Examples
     --------
     >>> round(predicted_estimate(16, 60.0, 0.0), 6)
-    9e-05
+    6.1e-05
     """
     A, B = _law(theta_deg, bond)
     n = float(n1)
@@ -142,7 +138,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
     """Middle ring count n1 (even) of the first try for a requested tolerance.
 
     ``law`` "flat": the smallest n1 >= 4 whose predicted estimate (:func:`predicted_estimate`)
-    is below tol / 1.25 (tol / 1.6 beyond 24 rings). "striped" with ``resolved_from`` below
+    is below tol / 1.25. "striped" with ``resolved_from`` below
     the 20-ring floor (stripes whose edge smoothing the coarsest level resolves from that
     n1 on, :meth:`.problem.MeshProblem.resolved_from`): the smallest multiple of 4, at least
     that and 8, with 1.25 B n1^-2 <= tol (B = 0.06). Otherwise ("uncalibrated", grooves;
@@ -163,7 +159,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
     Examples
     --------
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
-    (8, 18, 54)
+    (8, 16, 34)
     >>> [plan_rings(t, 60.0, 0.0, "striped", 8) for t in (1e-3, 1e-4, 1e-5)]
     [12, 28, 88]
     >>> plan_rings(1e-3, 60.0, 0.0, "striped", 24), plan_rings(1e-3, 60.0, 0.0, "striped")
@@ -176,7 +172,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
         return n
     if law != "flat":
         return rings_for_tol(tol)
-    return _first_even(lambda n: _margin(n) * predicted_estimate(n, theta_deg, bond), tol,
+    return _first_even(lambda n: _PLAN_MARGIN * predicted_estimate(n, theta_deg, bond), tol,
                        _MIN_PLAN_RINGS, 128)
 
 
@@ -190,9 +186,9 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     """Middle ring count of the next try when the estimate ``err`` [-] missed ``tol`` [-].
 
     With the scene and the "flat" law: the calibrated law scaled to the measured estimate,
-    err / E_law(n1), is solved for tol / 1.25 (1.6 beyond 24 rings). Otherwise (stripes, grooves): the slowest outputs fall
-    as h^2, aim there with 15 % margin. Never more than doubling (a coarse estimate may be
-    pre-asymptotic and far too large), at least n1 + 2.
+    err / E_law(n1), is solved for tol / 1.25. Otherwise (stripes, grooves): the slowest
+    outputs fall as h^2, aim there with 15 % margin. Never more than doubling (a coarse
+    estimate may be pre-asymptotic and far too large), at least n1 + 2.
 
     On resolved stripes (``law`` "striped") the estimate's B n^-2 law (:func:`plan_rings`)
     scaled to the measured estimate, for tol / 1.25, on multiples of 4.
@@ -214,7 +210,7 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     if theta_deg is None or law != "flat":
         return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
     scale = err / predicted_estimate(n1, theta_deg, bond)
-    return _first_even(lambda n: _margin(n) * scale * predicted_estimate(n, theta_deg, bond),
+    return _first_even(lambda n: _PLAN_MARGIN * scale * predicted_estimate(n, theta_deg, bond),
                        tol, n1 + 2, hi)
 
 
@@ -257,6 +253,12 @@ def check_asymptotic(keys, best, raw, err, levels, scene):
 # coarsest level n1/2 is pre-asymptotic, most of all for the apex height.
 _CAL_INT = (0.25, 0.3)
 _CAL_HEIGHT = (0.15, 0.7)
+# From this middle ring count on (coarsest level 8 rings) the apex height of those families
+# is fitted to (1, h^2, h^2 ln h), its estimate the size of the log term's correction. On the
+# calibration grid (flat, hexagonal families, n1 16-48) the worst output's true error over
+# the estimate stays at most 0.58 (median 0.24); from n1 = 8-12 it reached 1.24, the coarsest
+# level not yet in the range where the log law holds.
+_LOG_HEIGHT_RINGS = 16
 
 
 def calibrated_coefficients(keys, n1: int) -> np.ndarray:
@@ -320,7 +322,16 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
         else:
             p = np.array([2.0 if (k == "height" or not hexa) else 3.0 for k in keys])
             err_vec = _GCI_FS * np.abs(best - rich(0, 1)) / (2.0 ** p - 1.0)
-        err_vec = np.maximum(err_vec, _not_asymptotic(raw, keys))
+        floor = _not_asymptotic(raw, keys)
+        if calibrated and hexa and levels[1] >= _LOG_HEIGHT_RINGS and "height" in keys:
+            # the apex height is a point value: its raw error goes as h^2 (a + b ln n), and
+            # the h^2 extrapolation keeps b ln 2 / 3 h^2 of it; fitted with the log term
+            j = keys.index("height")
+            Al = np.stack([np.ones(3), h * h, h * h * np.log(h)], 1)
+            fit_h = float(np.linalg.solve(Al, raw[:, j])[0])
+            err_vec[j] = abs(fit_h - best[j])
+            best[j] = fit_h
+        err_vec = np.maximum(err_vec, floor)
         A = np.stack([np.ones(3), h, h * h], 1)
         ang = np.linalg.solve(A, raw)[0]
         if log_keys:
