@@ -64,8 +64,8 @@ def test_estimate_safe_and_tol_honoured(solved):
 
 
 def test_estimate_tight(solved):
-    # measured on these scenes: true / estimate 0.23-0.42, median 0.33 (the worst output
-    # against the one estimate); bounds with a factor ~1.5 of margin
+    # measured on these scenes: true / estimate 0.23-0.40, median 0.33 (2026-12-23; the worst
+    # output against the one estimate); bounds with a factor ~1.5 of margin
     ratios = [_worst(r, ref) / r.error_estimate for _, r, ref in solved]
     assert min(ratios) >= 0.1, ratios
     assert statistics.median(ratios) >= 0.2, ratios
