@@ -81,8 +81,6 @@ _PLAN_MARGIN = 1.25
 _STRIPE_B = 0.06
 # the coarsest n1 of that grid (below it the law and the estimate's safety are unmeasured)
 _STRIPE_MIN_RINGS = 8
-
-
 _MIN_PLAN_RINGS = 4
 
 
@@ -296,7 +294,9 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
     Outputs whose levels are not in the asymptotic range (observed order below 1 or
     oscillating, :func:`observed_orders`) get at least their last raw change as estimate.
     ``calibrated`` (flat substrates, the "flat" resolution law): on self-similar ring
-    families the coefficients of :func:`calibrated_coefficients` replace the GCI's."""
+    families the coefficients of :func:`calibrated_coefficients` replace the GCI's, and from
+    n1 = 16 on the apex height, a point value whose raw error goes as h^2 (a + b ln n), is
+    fitted to (1, h^2, h^2 ln h), its estimate the size of that fit's log correction."""
     keys = list(sols[0]["vals"])
     raw = np.array([[sol["vals"][k] for k in keys] for sol in sols])   # (levels, keys)
     h = 1.0 / np.array(levels, float)
