@@ -327,16 +327,14 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
             # the apex height is a point value: its raw error goes as h^2 (a + b ln n), and
             # the h^2 extrapolation keeps b ln 2 / 3 h^2 of it; fitted with the log term
             j = keys.index("height")
-            Al = np.stack([np.ones(3), h * h, h * h * np.log(h)], 1)
-            fit_h = float(np.linalg.solve(Al, raw[:, j])[0])
+            fit_h = float(_log_fit(h, raw[:, j]))
             err_vec[j] = abs(fit_h - best[j])
             best[j] = fit_h
         err_vec = np.maximum(err_vec, floor)
         A = np.stack([np.ones(3), h, h * h], 1)
         ang = np.linalg.solve(A, raw)[0]
         if log_keys:
-            Al = np.stack([np.ones(3), h * h, h * h * np.log(h)], 1)
-            fit = np.linalg.solve(Al, raw)[0]
+            fit = _log_fit(h, raw)
             for i, k in enumerate(keys):
                 if k in log_keys:
                     err_vec[i] = abs(fit[i] - best[i])
@@ -350,6 +348,12 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
         if k.startswith("contact_angle"):
             best[i] = ang[i]
     return keys, best, err_vec, raw
+
+
+def _log_fit(h, raw):
+    """h -> 0 limit of the exact fit of three levels (mesh sizes h) to (1, h^2, h^2 ln h)."""
+    A = np.stack([np.ones(3), h * h, h * h * np.log(h)], 1)
+    return np.linalg.solve(A, raw)[0]
 
 
 # an output's levels count as converging like h^2 when their observed order is at least 1;

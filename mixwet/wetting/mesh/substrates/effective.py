@@ -511,11 +511,11 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
         slope = None
         if len(near) == 2 and near[0][0] != near[1][0]:
             slope = (near[1][1] - near[0][1]) / (near[1][0] - near[0][0]) * sub.pitch
+        falling = slope if slope is not None and slope < 0 else None   # usable as a step slope
         # start: the coarse root's edge, moved as the neighbour's answer moved from its own
         # coarse root (the coarse levels put the root 4-10 edges off, alike for neighbours)
         j_first = j0 if start is None else start.moved(j0, COARSE_STAGE, 0, j_min, j_max)
-        j, r, search = _edge_search(at_edge, lim, j_first, j_min, j_max, scene,
-                                    slope if slope is not None and slope < 0 else None,
+        j, r, search = _edge_search(at_edge, lim, j_first, j_min, j_max, scene, falling,
                                     noise=_angle_error)
         refinement = "edge search: " + search
         band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges))
@@ -531,7 +531,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
                 break
             # the first step's slope: the coarse probes' (a difference over many edges; the
             # angles' one-edge differences scatter by up to 3x between neighbours)
-            slope_j = slope if slope is not None and slope < 0 else edges[j][0] - edges[j - 1][0]
+            slope_j = falling if falling is not None else edges[j][0] - edges[j - 1][0]
             # start: this edge, moved as the neighbour's answer moved between the same stages
             j_start = j if start is None else start.moved(j, stages[-1][0], n_next, j_min,
                                                           j_max)
@@ -738,8 +738,8 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
     ``at_edge(j)`` -> (theta_perp [deg], DropResult). theta_perp falls as the band widens, so
     the answer is the j with f(j) = theta_perp - lim <= 0 < f(j - 1). The bracket is found by
     steps from j0 to the predicted edge of the other sign (``slope`` [deg per edge], from the
-    coarse probes, for the first step, of at most _FIRST_STEP_EDGES; then the slope of the
-    last two solves, each step at most 4 times the previous one), the
+    coarse probes, for the first step; then the slope of the last two solves; each step at
+    most the larger of _FIRST_STEP_EDGES and 4 times the previous one), the
     root by regula falsi on the index (safeguarded by bisection), so the probes depend on the
     signs and sizes of f only, never on which probe of an earlier stage happened to fail. A probe that fails is replaced by its neighbour
     (j + 1, then j - 1); the returned band is checked: f(j) <= 0 < f(j - 1), both solved, and
@@ -784,7 +784,7 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
     # edge of the other sign nearest the root (from the slope of the last two solves on this
     # side, or the given slope at first): the angle across is close to linear over a few edges,
     # so the step usually lands on one of the two edges of the answer. At least 1 edge, at
-    # most 4 times the previous step (the first: _FIRST_STEP_EDGES)
+    # most the larger of _FIRST_STEP_EDGES and 4 times the previous step
     def step_from(j_last, f_last, prev_j, prev_f, prev_step):
         sl = (f_last - prev_f) / (j_last - prev_j) if prev_j is not None else slope
         if sl is None or not sl < 0:
@@ -851,4 +851,3 @@ def _edge_search(at_edge, lim, j0, j_min, j_max, scene, slope=None, noise=None):
              + " deg)")
     return hi, vals[hi][1], (f"edge {hi}: {fhi + lim:.5g} deg <= limit {lim:.5g} < "
                              f"{flo + lim:.5g} deg at edge {lo} ({len(vals)} solves)")
-
