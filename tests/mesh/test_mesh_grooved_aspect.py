@@ -166,3 +166,27 @@ def test_equiangulation_of_stretched_start(stretch):
     assert rep["min_quality"] > 3 * triangle_quality(raw.X, raw.T).min()
     # idempotent: a second pass finds nothing to flip
     assert equiangulate(m.X, m.T)[1] == 0
+
+
+def test_disjoint_flip_selection_is_the_sequential_greedy():
+    """The flips of one sweep are chosen by rounds; the choice must be the sequential
+    greedy's (candidates in gain order, each taking its two triangles if both are free),
+    so that the flipped meshes do not depend on how the selection is computed. Random
+    conflict sets, including ones sharing triangles in chains."""
+    from mixwet.wetting.mesh.quality import _greedy_disjoint
+
+    rng = np.random.default_rng(7)
+    for _ in range(100):
+        M = int(rng.integers(2, 400))
+        n = int(rng.integers(1, 600))
+        t1, t2 = rng.integers(0, M, n), rng.integers(0, M, n)
+        cand = rng.permutation(n)[: int(rng.integers(1, n + 1))]
+        used = np.zeros(M, bool)
+        take = []
+        for k in cand:
+            if not (used[t1[k]] or used[t2[k]]):
+                used[t1[k]] = used[t2[k]] = True
+                take.append(k)
+        got, got_used = _greedy_disjoint(cand, t1, t2, M)
+        assert got.tolist() == take
+        assert np.array_equal(got_used, used)

@@ -143,6 +143,35 @@ def _min_angle_of(Xr, T):
     return _min_angle_rows(P1 - P2, P2 - P0, P0 - P1)
 
 
+
+def _greedy_disjoint(cand, t1, t2, M):
+    """The candidates (indices into t1, t2, in priority order) that a greedy pass in that
+    order takes when each takes its two triangles t1[k], t2[k] and skips a candidate whose
+    triangle is taken; returns (taken in priority order, (M,) mask of taken triangles).
+
+    By rounds (the greedy's result exactly): a candidate ranked first among the undecided
+    ones at both of its triangles is taken, the undecided ones sharing a triangle with it
+    are skipped."""
+    a, b = t1[cand], t2[cand]
+    pri = np.arange(len(cand))
+    open_ = np.ones(len(cand), bool)
+    taken = np.zeros(len(cand), bool)
+    used = np.zeros(M, bool)
+    u = pri
+    while len(u):
+        first = np.full(M, len(cand))
+        np.minimum.at(first, a[u], u)
+        np.minimum.at(first, b[u], u)
+        win = u[(first[a[u]] == u) & (first[b[u]] == u)]
+        taken[win] = True
+        open_[win] = False
+        used[a[win]] = True
+        used[b[win]] = True
+        open_[u[used[a[u]] | used[b[u]]]] = False
+        u = u[open_[u]]
+    return cand[taken], used
+
+
 def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
                  gain_deg: float = 1e-6) -> tuple[np.ndarray, int]:
     """Lawson edge flips on a triangulated surface (max-min angle rule).
@@ -233,13 +262,7 @@ def equiangulate(X: np.ndarray, T: np.ndarray, max_sweeps: int = 100,
             break
         # disjoint triangle sets, greediest gain first
         cand = cand[np.argsort(-(new - old)[cand])]
-        used = np.zeros(M, bool)
-        take = []
-        for k in cand:   # a loop over candidates of one sweep (few per sweep after the first)
-            if not (used[t1[k]] or used[t2[k]]):
-                used[t1[k]] = used[t2[k]] = True
-                take.append(k)
-        take = np.array(take)
+        take, used = _greedy_disjoint(cand, t1, t2, M)
         T[t1[take]] = np.stack([a[take], d[take], c[take]], 1)
         T[t2[take]] = np.stack([d[take], b[take], c[take]], 1)
         flips += len(take)
