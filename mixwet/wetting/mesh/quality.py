@@ -143,7 +143,6 @@ def _min_angle_of(Xr, T):
     return _min_angle_rows(P1 - P2, P2 - P0, P0 - P1)
 
 
-
 def _greedy_disjoint(cand, t1, t2, M):
     """The candidates (indices into t1, t2, in priority order) that a greedy pass in that
     order takes when each takes its two triangles t1[k], t2[k] and skips a candidate whose
