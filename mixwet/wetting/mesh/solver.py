@@ -18,6 +18,7 @@ from ..._validate import choice, in_range
 from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from ..substrate import Grooved
+from .newton import newton_gtol
 from .richardson import rings_for_tol
 from .substrates.chemical import solve_chemical
 from .substrates.effective import solve_grooved_effective
@@ -29,7 +30,7 @@ _DEFAULT_TOL = 1e-4   # the tol of solve_mesh when neither tol nor rings is give
 
 
 def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int | None = None,
-                  extrapolate: bool = True, delta: float | None = None, gtol: float = 1e-10,
+                  extrapolate: bool = True, delta: float | None = None, gtol: float | None = None,
                   maxiter: int = 60, band_start=None) -> DropResult:
     """Drop on a grooved substrate (depth > 0) through the model ``grooves`` names.
 
@@ -40,10 +41,14 @@ def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int
     the effective model answers and ``extra["explicit_failure"]`` says why. Options as
     :func:`solve_mesh` (``tol`` None with ``rings``: no tolerance asked; the effective
     model still judges its band edge against 1e-4); ``band_start`` goes to the effective model.
+    ``gtol`` None: 1e-10 for the explicit model and without a ``tol``, else the effective
+    model's own default.
     """
-    kw = dict(rings=rings, extrapolate=extrapolate, gtol=gtol, maxiter=maxiter)
-    kw_eff = dict(kw, start=band_start)
     tol_eff = _DEFAULT_TOL if tol is None else tol
+    kw = dict(rings=rings, extrapolate=extrapolate, gtol=1e-10 if gtol is None else gtol,
+              maxiter=maxiter)
+    # no tol asked (rings given): Newton to 1e-10, as on flat and striped substrates
+    kw_eff = dict(kw, start=band_start, gtol=gtol if tol is not None else kw["gtol"])
     if grooves == "explicit":
         return solve_grooved_explicit(scene, tol, delta=delta, **kw)
     if grooves == "effective":
@@ -61,26 +66,6 @@ def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int
     else:
         r = solve_grooved_effective(scene, tol_eff, **kw_eff)
     return r.replace(extra=dict(r.extra, auto=choice_, **more))
-
-
-def newton_gtol(tol: float | None) -> float:
-    """Newton's stopping gradient [-] for a flat or striped solve to ``tol`` [-]: 1e-3 tol,
-    within 1e-10 (also without a tol) and 1e-6.
-
-    Measured against fully converged levels (gtol 1e-12; flat 30 deg Bo 5, 60 deg, 120 deg
-    Bo 1 and the striped benchmark scene at 8 and 16 rings): the outputs differ by at most
-    1.2e-7 relative at gtol 1e-6 (1.3e-6 at 1e-5) and the error estimate by 1.2e-3 of
-    itself, far below the tol asked. Newton then skips its last step, which only squared an
-    already negligible residual.
-
-    Examples
-    --------
-    >>> newton_gtol(1e-3), newton_gtol(1e-5), newton_gtol(None), newton_gtol(1e-9)
-    (1e-06, 1e-08, 1e-10, 1e-10)
-    """
-    if tol is None:
-        return 1e-10
-    return min(1e-6, max(1e-10, 1e-3 * float(tol)))
 
 
 def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, extrapolate: bool = True,
@@ -114,8 +99,9 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         a ridge flank rises (and the Cassie stripe edges), default 0.4 min(ridge, gap).
     gtol : float, optional
         Relative projected-gradient norm that counts as the discrete minimum [-]. Default
-        on flat and striped substrates :func:`newton_gtol` of ``tol`` (1e-3 tol within
-        1e-10..1e-6), elsewhere 1e-10.
+        on flat and striped substrates and in the effective groove model :func:`newton_gtol`
+        of ``tol`` (1e-3 tol within 1e-10..1e-6; the effective model's of its floored tol),
+        on explicit grooves 1e-10.
     maxiter : int
         Newton iterations per resolution.
     grooves : {"auto", "explicit", "effective"}
@@ -177,8 +163,7 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         gtol = float(in_range("gtol", gtol, 0, 1, lo_open=True, hi_open=True))
     if isinstance(scene.substrate, Grooved) and scene.substrate.depth > 0:
         r = solve_grooved(scene, tol, grooves, rings=rings, extrapolate=extrapolate,
-                          delta=delta, gtol=1e-10 if gtol is None else gtol,
-                          maxiter=int(maxiter), band_start=band_start)
+                          delta=delta, gtol=gtol, maxiter=int(maxiter), band_start=band_start)
     else:
         gtol = newton_gtol(tol) if gtol is None else gtol
         r = solve_chemical(scene, tol, delta, rings=rings, extrapolate=extrapolate, gtol=gtol,

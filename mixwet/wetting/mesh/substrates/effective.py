@@ -58,6 +58,7 @@ from ....errors import ConvergenceError, InputError
 from ....physics import wall_tension
 from ...result import wicking_result
 from ..levels import first_rings, solve_problem
+from ..newton import newton_gtol
 from ..problem import MeshProblem
 from ..wall import striped_wall
 
@@ -348,7 +349,7 @@ class BandStart:
         return j if a is None or b is None else min(max(j + b[0] - a[0], lo), hi)
 
 
-def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e-10,
+def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=None,
                             maxiter=60, start=None):
     """Drop on a grooved substrate through the effective model (see the module text).
 
@@ -363,18 +364,21 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=1e
 
     The driver of this model: every solve is a band problem (:func:`band_problem`) solved
     by the level loop (:func:`..levels.solve_problem`); ``rings``, ``extrapolate``, ``gtol``
-    and ``maxiter`` as :func:`..solver.solve_mesh`. ``start`` (:class:`BandStart`, e.g. of
+    and ``maxiter`` as :func:`..solver.solve_mesh` (``gtol`` None: :func:`..newton.newton_gtol`
+    of the floored tol). ``start`` (:class:`BandStart`, e.g. of
     the previous composition in a sweep) starts each stage of the edge search where the
     neighbour's moved from its previous stage (the first: from its coarse probes' root). Returns the
     DropResult of the chosen band with ``extra`` holding the band half-width, the Wenzel
     angle and beta, and ``edge_stages`` (the :class:`BandStart` of this drop).
     """
-    options = dict(rings=rings, extrapolate=extrapolate, gtol=gtol, maxiter=maxiter)
     sub = scene.substrate
     if wicks(scene):
         return wicking_result(scene)
     tol_asked = float(tol)
     tol = max(tol_asked, TOL_FLOOR)
+    if gtol is None:
+        gtol = newton_gtol(tol)
+    options = dict(rings=rings, extrapolate=extrapolate, gtol=gtol, maxiter=maxiter)
     cw = _wenzel_cos(scene)
     th_w = math.degrees(math.acos(cw))
     lim = pinning_limit_deg(float(scene.contact_angle), sub)
