@@ -97,3 +97,26 @@ def test_a_coarse_probe_tries_one_start_and_a_band_solve_all(monkeypatch):
         assert len(tried) == n
         assert tried[0][0] == pytest.approx(effective.start_stretch_for_band(0.3 * a_w, a_w))
     assert len({k for _, k in tried}) == 1
+
+
+def test_newton_stops_at_the_tol_gradient_without_moving_the_answer():
+    """The effective model's Newton stops at newton_gtol of its tol (1e-6 at 1e-2), not at
+    1e-10: the same band edge, and every output within 1e-3 tol of the 1e-10 solve (the
+    bound newton_gtol is chosen for; measured 2.7e-8 on the main job's 14 compositions)."""
+    from mixwet.wetting.mesh.newton import newton_gtol
+
+    sc = _scene(77.5878, 0.06500)
+    fast = effective.solve_grooved_effective(sc, TOL)
+    full = effective.solve_grooved_effective(sc, TOL, gtol=1e-10)
+    assert newton_gtol(TOL) == 1e-6
+    # the fast solve's levels stopped between the two gradients
+    res = fast.extra["residuals"]
+    assert max(res) <= 1e-6 and max(res) > 1e-10
+    assert max(full.extra["residuals"]) <= 1e-10
+    # the same edges tried at each stage of the search, the same edge chosen
+    assert ([s[:2] for s in fast.extra["edge_stages"]]
+            == [s[:2] for s in full.extra["edge_stages"]])
+    assert fast.extra["band_half_width_m"] == full.extra["band_half_width_m"]
+    for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
+              "contact_angle_perpendicular"):
+        assert getattr(fast, k) == pytest.approx(getattr(full, k), rel=1e-3 * TOL)
