@@ -21,8 +21,9 @@ from ...errors import ConvergenceError, InputError
 from ..result import DropResult
 from .build import build_from_profile
 from .graded import build_graded, grading_eps
-from .maintenance import maintain_quality
+from .maintenance import Q_MIN, maintain_quality
 from .measure import footprint_and_angles, mesh_quality
+from .mirror import half_mesh
 from .newton import DropProblem, minimise
 from .problem import MeshLevel, MeshProblem
 from .richardson import (
@@ -126,14 +127,16 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         seeds = ()
     elif surface is not None:
         X0 = laid_on(m, surface)
-    prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface)
-    s0 = None
-    ss = [_interp_rings(lv.uv, lv.s, m.uv) for lv in seeds]
-    if len(ss) == 1:
-        s0 = ss[0]
-    elif len(ss) >= 2:
-        s0 = (5 * ss[-1] - ss[-2]) / 4
+    s0 = _seed(seeds, m)
     state = {"rings": n, "vertices": len(m.X), **problem.state}
+    half = None
+    if problem.mirror and surface is None and not problem.y0 and not force:
+        half = half_mesh(m)
+    if half is not None:
+        lv, s0 = _solve_half(problem, m, half, n, s0, state)
+        if lv is not None:
+            return lv
+    prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface)
     maxiter, gtol = problem.maxiter, problem.gtol
     if surface is not None:
         maxiter = newton_budget(maxiter, coarse is not None, len(X0))
@@ -160,7 +163,22 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
     if q["inverted"] or q["min_quality"] < 1e-3:
         raise ConvergenceError("mesh minimiser produced an invalid mesh", info["iterations"],
                                info["residual"], dict(state, quality=q, s=s))
-    parts = prob.parts(s)
+    return _level(problem, m, n, X, seed, prob.parts(s), p, info, q, maint)
+
+
+def _seed(seeds, m):
+    """Newton's start on the ring mesh ``m`` from up to two coarser levels (see
+    :func:`solve_level`), or None."""
+    ss = [_interp_rings(lv.uv, lv.s, m.uv) for lv in seeds]
+    if len(ss) == 1:
+        return ss[0]
+    if len(ss) >= 2:
+        return (5 * ss[-1] - ss[-2]) / 4
+    return None
+
+
+def _level(problem, m, n, X, seed, parts, p, info, q, maint) -> MeshLevel:
+    """The solved level on the ring mesh ``m``: its measurements from the positions X."""
     ring = np.repeat(np.arange(n + 1), np.diff(m.ring_start))
     dpar, dper, apar, aper, _ = footprint_and_angles(X, m.T, m.line, ring, n,
                                                      local=not problem.isotropic)
@@ -170,9 +188,30 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
             "energy": parts["E"], "pressure": p, "volume": parts["V"]}
     # remeshed groove levels are not a self-similar family: h^2 error estimate
     self_similar = bool(np.all(np.diff(m.ring_start)[1:] == 6 * np.arange(1, n + 1))) \
-        and not maint["rebuilt"] and surface is None
+        and not maint["rebuilt"] and problem.surface is None
     return MeshLevel(rings=n, mesh=m, X=X, s=seed, ring=ring, values=vals, newton=info,
                      quality=q, maintenance=maint, self_similar=self_similar)
+
+
+def _solve_half(problem, m, half, n, s0, state):
+    """The level solved on the y >= 0 half of its mirror-symmetric mesh (:mod:`.mirror`):
+    (level, None), or (None, the half's solution on the whole mesh) where its quality calls
+    for maintenance, which the whole mesh then gets, started there."""
+    prob = DropProblem(half.X, half.D, half.T, half.line, problem.bond, problem.wall, 0.5)
+    s, p, info = minimise(prob, None if s0 is None else s0[half.vertices], gtol=problem.gtol,
+                          maxiter=problem.maxiter, state=state, early_chord=problem.early_chord)
+    qh = mesh_quality(prob.positions(s), half.T, half.D)
+    if qh["inverted"] or qh["min_quality"] < Q_MIN:
+        return None, s[half.of_full]
+    maint = maintain_quality(prob, m, s, p, info, before=qh).report   # nothing to maintain
+    info = dict(info, half=True)
+    # the whole mesh: every triangle is a half's or its mirror image
+    q = dict(qh, inverted=0, degenerate=2 * qh["degenerate"], triangles=len(m.T),
+             vertices=len(m.X))
+    parts = {k: (2.0 * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
+             for k, v in prob.parts(s).items()}
+    return _level(problem, m, n, half.full_positions(prob.positions(s)), s[half.of_full],
+                  parts, p, info, q, maint), None
 
 
 def _one_family(sols, ns, problem):
@@ -394,6 +433,7 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
         "fallback_steps": sum(s.newton["fallbacks"] for s in levels),
         "factorisations": [s.newton.get("factorisations", 0) for s in levels],
         "residual_history": [s.newton["history"] for s in levels],
+        "half_mesh": [bool(s.newton.get("half", False)) for s in levels],
         "quality": fin.quality,
         "mesh_maintenance": [s.maintenance for s in levels],
         "contact_line": fin.X[fin.line] * L,

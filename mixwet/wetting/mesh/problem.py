@@ -99,6 +99,9 @@ class MeshProblem:
     early_chord : bool
         Newton's chord steps start at the first iterate below residual 1e-3
         (:func:`.newton.minimise`); the smooth walls of flat and striped substrates.
+    mirror : bool
+        The wall is even in y: levels whose start mesh is mirror symmetric about y = 0 are
+        solved on its half (:mod:`.mirror`); the effective groove model's bands.
     resolution_law : {"flat", "striped", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
@@ -137,6 +140,7 @@ class MeshProblem:
     gtol: float = 1e-10
     maxiter: int = 60
     early_chord: bool = False
+    mirror: bool = False
     resolution_law: str = "uncalibrated"
     feature_length: float | None = None
     record: dict = field(default_factory=dict)

@@ -218,7 +218,8 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
     L = float(scene.volume) ** (1.0 / 3.0)
     th_w = math.degrees(math.acos(_wenzel_cos(scene)))
     return MeshProblem(scene, band_wall(scene, b, L), th_w, stretch=float(stretch),
-                       gtol=gtol, maxiter=int(maxiter), record={"start_stretch": stretch})
+                       gtol=gtol, maxiter=int(maxiter), mirror=True,
+                       record={"start_stretch": stretch})
 
 
 def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60,
