@@ -76,22 +76,30 @@ def test_regime_edge_scene_does_not_change_regime_on_round_off(monkeypatch):
     assert a.converged == b.converged
 
 
-# 3 x 2 s measured alone on the 2-core machine
+# 4 x 2 s measured alone on the 2-core machine
 @pytest.mark.slow
 def test_gibbs_drop_with_a_rise_within_its_angle_error_solves_on_every_path(monkeypatch):
     """A drop of the synthetic Gibbs-pinned grooved set (mixwet.analysis.synthetic,
     theta_ends 60/67 deg: the 21 % point, 59.77 deg, values as the set builds them): its
     10/20/40-ring edge search met a 0.2 deg rise between edges 544 and 545 (angle error
     ~0.4 deg) and raised ConvergenceError with QDLDL, not with the LU. Now: the same band
-    and estimate on both, converged within tol."""
+    on both, converged within tol; with Newton to 1e-10 the same estimate to 1e-6 (measured
+    1e-10). At the default Newton stop (newton_gtol: 1e-6 at this tol) the two paths'
+    converged iterates differ by up to that stop, and the estimate, a difference of
+    extrapolated angles, by 2.3e-6 of itself (measured; newton_gtol's measurement bounds
+    the stop's effect on an estimate by 1.2e-3 of itself)."""
     from mixwet.wetting.mesh import newton
 
     sc = Scene(volume=9e-9, surface_tension=0.022163923216207224,
                contact_angle=59.77421684592101, density=787.0737697795203,
                substrate=substrate_geometry("grooved-polycarbonate"))
     a = solve(sc, tol=TOL)
+    a_full = solve(sc, tol=TOL, gtol=1e-10)
     monkeypatch.setattr(newton, "_USE_LDL", False)
     b = solve(sc, tol=TOL)
-    assert a.extra["band_half_width_m"] == b.extra["band_half_width_m"]
-    assert a.error_estimate == pytest.approx(b.error_estimate, rel=1e-6)
-    assert a.converged and a.error_estimate <= TOL
+    b_full = solve(sc, tol=TOL, gtol=1e-10)
+    for x, y in ((a, b), (a_full, b_full)):
+        assert x.extra["band_half_width_m"] == y.extra["band_half_width_m"]
+        assert x.converged and x.error_estimate <= TOL
+    assert a_full.error_estimate == pytest.approx(b_full.error_estimate, rel=1e-6)
+    assert a.error_estimate == pytest.approx(b.error_estimate, rel=1.2e-3)

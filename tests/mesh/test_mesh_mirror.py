@@ -42,19 +42,42 @@ def test_half_of_a_stretched_start_rebuilds_the_whole_mesh(n):
     assert len(h.line) == len(m.line) // 2 + 1
 
 
-def test_round_zipper_and_flipped_axis_edges_have_no_half():
+def test_round_zipper_has_no_half():
     """The round start's zipper stitches every sextant alike (a rotation, not a mirror
-    pattern); a stretched start whose flips crossed the axis cannot be cut along it."""
+    pattern)."""
     r, z, _ = cap_profile(55.0)
     assert half_mesh(build_from_profile(r, z, 10)) is None
-    pb = effective.band_problem(SCENE, 0.65 * 1.9e-3, 1.45).started("cap")
-    m = build_from_profile(*pb.profile, 10, pb.table, stretch=1.45)
+
+
+def _flipped_across():
+    """A narrow band's stretched start whose edge flips crossed the plane y = 0."""
+    pb = effective.band_problem(SCENE, 0.65 * 1.9e-3, 1.45)
+    m = build_from_profile(*pb.started("cap").profile, 10, pb.started("cap").table,
+                           stretch=1.45)
+    return pb, m
+
+
+def test_triangles_across_the_plane_are_halved_at_the_foot():
+    """Each triangle across the plane has one corner on it and two mirror images Q, Q'; its
+    half ends at the foot of Q (x_Q, 0, z_Q), which moves with Q: the halves' areas are half
+    the whole triangles' and the mirrored half is the whole mesh."""
+    from mixwet.wetting.mesh.geometry import AREA, total
+
+    _, m = _flipped_across()
     y = m.X[:, 1][m.T]
-    assert ((y > 1e-12).any(1) & (y < -1e-12).any(1)).any()
-    assert half_mesh(m) is None
+    across = (y > 1e-12).any(1) & (y < -1e-12).any(1)
+    assert across.sum() >= 2
+    h = half_mesh(m)
+    assert h is not None and h.tie is not None
+    feet = np.arange(h.unknowns, len(h.X))
+    assert len(feet) >= 1 and np.all(h.X[feet, 1] == 0.0)
+    assert np.array_equal(h.X[feet][:, [0, 2]], h.X[h.tie[feet]][:, [0, 2]])
+    assert len(h.T) == (len(m.T) - across.sum()) // 2 + across.sum()
+    assert 2 * total(AREA, h.X, h.T) == pytest.approx(total(AREA, m.X, m.T), rel=1e-13)
+    assert np.allclose(h.full_positions(h.X[: h.unknowns]), m.X, rtol=0, atol=1e-13)
 
 
-@pytest.mark.parametrize("b_over, stretch", [(0.75, 1.34), (0.9, 1.15)])
+@pytest.mark.parametrize("b_over, stretch", [(0.75, 1.34), (0.9, 1.15), (0.65, 1.45)])
 def test_band_solve_on_the_half_is_the_whole_mesh_solve(b_over, stretch):
     """The same levels on half and whole meshes (Newton to 1e-10): the outputs agree to
     round-off amplified by Newton (measured at most 4.8e-13 and 1.6e-12 relative on 10/20/40

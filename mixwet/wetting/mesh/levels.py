@@ -197,22 +197,19 @@ def _solve_half(problem, m, half, n, s0, state):
     """The level solved on the y >= 0 half of its mirror-symmetric mesh (:mod:`.mirror`):
     (level, None), or (None, the half's solution on the whole mesh) where its quality calls
     for maintenance, which the whole mesh then gets, started there."""
-    prob = DropProblem(half.X, half.D, half.T, half.line, problem.bond, problem.wall, 0.5)
+    prob = DropProblem(half.X, half.D, half.T, half.line, problem.bond, problem.wall, 0.5,
+                       tie=half.tie)
     s, p, info = minimise(prob, None if s0 is None else s0[half.vertices], gtol=problem.gtol,
                           maxiter=problem.maxiter, state=state, early_chord=problem.early_chord)
-    qh = mesh_quality(prob.positions(s), half.T, half.D)
-    if qh["inverted"] or qh["min_quality"] < Q_MIN:
+    X = half.full_positions(prob.positions(s))
+    q = mesh_quality(X, m.T, m.D)
+    if q["inverted"] or q["min_quality"] < Q_MIN:
         return None, s[half.of_full]
-    maint = maintain_quality(prob, m, s, p, info, before=qh).report   # nothing to maintain
+    maint = maintain_quality(prob, m, s, p, info, before=q).report   # nothing to maintain
     info = dict(info, half=True)
-    # the whole mesh: every triangle is a half's or its mirror image
-    q = dict(qh, inverted=0, degenerate=2 * qh["degenerate"], triangles=len(m.T),
-             vertices=len(m.X))
     parts = {k: (2.0 * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
              for k, v in prob.parts(s).items()}
-    return _level(problem, m, n, half.full_positions(prob.positions(s)), s[half.of_full],
-                  parts, p, info, q, maint), None
-
+    return _level(problem, m, n, X, s[half.of_full], parts, p, info, q, maint), None
 
 def _one_family(sols, ns, problem):
     """If the quality maintenance rebuilt one level's mesh, rebuild the others' as well:

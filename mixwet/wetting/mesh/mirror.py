@@ -46,6 +46,10 @@ class HalfMesh:
     side : ndarray (N,)
         +1 where the whole-mesh vertex is in the half (or on the plane), -1 where its
         mirror image is.
+    tie : ndarray or None
+        With triangles across the plane: the unknown of every half vertex (the feet on
+        the plane, after the half's own vertices, move with their vertex;
+        :class:`.newton.DropProblem`), else None.
     """
 
     X: np.ndarray
@@ -55,6 +59,7 @@ class HalfMesh:
     vertices: np.ndarray
     of_full: np.ndarray
     side: np.ndarray
+    tie: np.ndarray | None = None
 
     def full_positions(self, Xh: np.ndarray) -> np.ndarray:
         """Whole-mesh positions (N, 3) from half positions (Nh, 3): each vertex or its
@@ -62,6 +67,11 @@ class HalfMesh:
         X = Xh[self.of_full]
         X[:, 1] *= self.side
         return X
+
+    @property
+    def unknowns(self) -> int:
+        """Number of move amplitudes (the half's vertices, without the feet)."""
+        return len(self.vertices)
 
 
 def _mirror_index(ring_start: np.ndarray) -> np.ndarray | None:
@@ -87,6 +97,11 @@ def half_mesh(m: RingMesh, atol: float = 1e-12) -> HalfMesh | None:
     about y = 0: every ring's vertex j mirrored onto its vertex -j (positions and move
     directions to ``atol`` of the drop's size), the triangles onto triangles.
 
+    A triangle across the plane (an edge flip of the stretched start replaced an edge on
+    the plane by one between mirror images Q, Q') has its third corner on the plane; its
+    half is the triangle with Q' replaced by the foot of Q on the plane, a vertex that
+    moves with Q (``tie``).
+
     Examples
     --------
     >>> from mixwet.wetting.mesh.build import build_from_profile, cap_profile
@@ -100,29 +115,54 @@ def half_mesh(m: RingMesh, atol: float = 1e-12) -> HalfMesh | None:
     mi = _mirror_index(m.ring_start)
     if mi is None:
         return None
-    X, D = m.X, m.D
+    X, D, T = m.X, m.D, m.T
     scale = atol * max(1.0, float(np.abs(X).max()))
     flip = np.array([1.0, -1.0, 1.0])
     if (np.abs(X[mi] - X * flip).max() > scale or np.abs(D[mi] - D * flip).max() > atol
-            or not np.array_equal(_rows(mi[m.T]), _rows(m.T))):
+            or not np.array_equal(_rows(mi[T]), _rows(T))):
         return None
     counts = np.diff(m.ring_start)
     ring = np.repeat(np.arange(len(counts)), counts)
     j = np.arange(len(X)) - m.ring_start[ring]
-    upper = j <= counts[ring] // 2             # phi in [0, pi]
-    on_plane = (j == 0) | (2 * j == counts[ring])
-    vertices = np.nonzero(upper)[0]
+    side = np.sign(counts[ring] - 2 * j) * (j > 0)     # +1 upper, 0 on the plane, -1 lower
+    st = side[T]
+    upper = ~np.any(st < 0, 1)
+    lower = ~np.any(st > 0, 1)
+    across = ~upper & ~lower
+    # a triangle across: one corner on the plane, the other two mirror images
+    Ta, sa = T[across], st[across]
+    if len(Ta) and not (np.all(np.sum(sa == 0, 1) == 1)
+                        and np.all(mi[Ta[sa > 0]] == Ta[sa < 0])):
+        return None
+    if np.sum(upper) != np.sum(lower) or np.sum(upper & lower):
+        return None
+    keep = side >= 0
+    vertices = np.nonzero(keep)[0]
     index = np.full(len(X), -1)
     index[vertices] = np.arange(len(vertices))
-    keep = np.all(upper[m.T], 1)
-    if 2 * int(keep.sum()) != len(m.T):      # a triangle on the plane: no clean half
-        return None
-    T = index[m.T[keep]]
+    on_line = np.zeros(len(X), bool)
+    on_line[m.line] = True
     Xh, Dh = X[vertices].copy(), D[vertices].copy()
-    Xh[on_plane[vertices], 1] = 0.0
-    Dh[on_plane[vertices], 1] = 0.0
-    line = index[m.line[upper[m.line]]]
-    side = np.where(upper, 1.0, -1.0)
-    of_full = np.where(upper, index, index[mi])
-    return HalfMesh(X=Xh, D=Dh, T=T, line=line, vertices=vertices, of_full=of_full,
-                    side=side)
+    plane = side[vertices] == 0
+    Xh[plane, 1] = 0.0
+    Dh[plane, 1] = 0.0
+    tie = None
+    Th = index[T[upper]]
+    if len(Ta):
+        q = Ta[sa > 0]                   # the upper corner of each triangle across
+        if on_line[q].any():
+            return None
+        feet, foot_of = np.unique(q, return_inverse=True)
+        nh = len(vertices)
+        Xf, Df = X[feet].copy(), D[feet].copy()
+        Xf[:, 1] = 0.0
+        Df[:, 1] = 0.0
+        Xh, Dh = np.concatenate([Xh, Xf]), np.concatenate([Dh, Df])
+        Tc = index[Ta]
+        Tc[sa < 0] = nh + foot_of        # Q' -> the foot of Q, in the corner's place
+        Th = np.concatenate([Th, Tc])
+        tie = np.concatenate([np.arange(nh), index[feet]])
+    line = index[m.line[keep[m.line]]]
+    of_full = np.where(keep, index, index[mi])
+    return HalfMesh(X=Xh, D=Dh, T=Th, line=line, vertices=vertices, of_full=of_full,
+                    side=np.where(keep, 1.0, -1.0), tie=tie)

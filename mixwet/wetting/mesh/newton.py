@@ -57,19 +57,29 @@ _K2 = np.array([2, 0, 1])   # corner k -> k + 2 (mod 3)
 class DropProblem:
     """Energy, volume and their derivatives in the vertex-move coordinates s."""
 
-    def __init__(self, X0, D, T, line, bond: float, wall: WallField, V0: float, groove=None):
+    def __init__(self, X0, D, T, line, bond: float, wall: WallField, V0: float, groove=None,
+                 tie=None):
+        """``tie`` (optional, flat substrates): the unknown of every vertex, a vertex that
+        shares another's move amplitude (:mod:`.mirror`'s points on the plane below a
+        vertex) indexing that vertex's; the unknowns are the first ``max(tie) + 1``
+        vertices, tied to themselves, and the line's vertices are among them."""
         self.X0, self.D, self.T, self.line = X0, D, T, line
         self.bond, self.wall, self.V0 = float(bond), wall, float(V0)
         self.groove = groove
-        self.N = len(X0)
+        if tie is not None and groove is not None:
+            raise ValueError("tied vertices on grooves")
+        self._tie = tie
+        self.N = len(X0) if tie is None else int(tie.max()) + 1
         M = len(T)
+        Tu = T if tie is None else tie[T]        # triangles in unknowns (gradient scatter)
         if groove is not None:
             online = np.zeros(self.N, bool)
             online[line] = True
             self._band = T[online[T].any(1)]
         self._Dt = D[T]                                            # (M, 3, 3)
-        self._rows = np.broadcast_to(T[:, :, None], (M, 3, 3)).ravel()
-        self._cols = np.broadcast_to(T[:, None, :], (M, 3, 3)).ravel()
+        self._rows = np.broadcast_to(Tu[:, :, None], (M, 3, 3)).ravel()
+        self._cols = np.broadcast_to(Tu[:, None, :], (M, 3, 3)).ravel()
+        self._Tu = Tu
         e = np.stack([line, np.concatenate((line[1:], line[:1]))], 1)   # (i, i + 1)
         self._Dl = D[e][:, :, :2]                                  # (m, 2, 2)
         self._lrows = np.broadcast_to(e[:, :, None], (len(e), 2, 2)).ravel()
@@ -83,7 +93,8 @@ class DropProblem:
         self._X0c = np.ascontiguousarray(X0.T)
         self._Dc = np.ascontiguousarray(D.T)
         self._TT = np.ascontiguousarray(T.T)
-        self._TTf = self._TT.ravel()
+        self._TTu = np.ascontiguousarray(Tu.T)
+        self._TTf = self._TTu.ravel()
         Dtc = self._Dtc = self._Dc[:, self._TT]
         Cc = self._Cc = cross_rows(Dtc[:, _K1], Dtc[:, _K2])          # (3 xyz, 3 r, M)
         self._triple = dot_rows(Dtc[:, 0], Cc[:, 0])                  # D_0 . (D_1 x D_2)
@@ -100,8 +111,12 @@ class DropProblem:
         self._Hl_uniform = None  # contact-line Hessian blocks of a homogeneous wall
         self._rc = None          # triplet rows and columns of the Hessian
 
+    def _amp(self, s):
+        """Move amplitude of every vertex from the unknowns s."""
+        return s if self._tie is None else s[self._tie]
+
     def positions(self, s):
-        X = self.X0 + s[:, None] * self.D
+        X = self.X0 + self._amp(s)[:, None] * self.D
         if self.groove is not None:   # contact line on the grooves z = f(y)
             X[self.line, 2] = self.groove.f(X[self.line, 1])
         return X
@@ -137,7 +152,7 @@ class DropProblem:
             Vs, gs_, _ = self._line_integral(X, self.groove.volume)
             V += Vs
         if grad:
-            g = np.bincount(self.T.ravel(), weights=gV.ravel(), minlength=self.N)
+            g = np.bincount(self._Tu.ravel(), weights=gV.ravel(), minlength=self.N)
             if self.groove is not None:
                 g[self.line] += np.einsum("ik,ik->i", gs_, self.D[self.line, :2])
             return V, g
@@ -150,7 +165,7 @@ class DropProblem:
         are taken as they are (the same forms, summed in another order: round-off)."""
         last = self._fused_at
         if last is not None and np.array_equal(last[0], s):
-            X = self.X0 + s[:, None] * self.D
+            X = self.X0 + self._amp(s)[:, None] * self.D
             _, A, Z, V, Ew = last
             if Z is None:
                 Z = float(total(GRAVITY, X, self.T))
@@ -206,7 +221,7 @@ class DropProblem:
         built only on request. The fast path of flat and striped substrates; a test checks
         it against :meth:`_evaluate_kernels`, the definitions, at round-off level.
         Coordinate-major: X is (3, N), the corner data (3 xyz, 3 corners, M)."""
-        X = self._X0c + s * self._Dc
+        X = self._X0c + self._amp(s) * self._Dc
         XT = X[:, self._TT]                              # (xyz, corner, M)
         Dt = self._Dtc
         X1, X2 = XT[:, _K1], XT[:, _K2]                  # corners k + 1, k + 2
@@ -312,7 +327,7 @@ class DropProblem:
                 gw = gw + self.bond * gZl
                 if hessian:
                     Hw = Hw + self.bond * HZl
-        Tf = self.T.ravel()
+        Tf = self._Tu.ravel()
         gs = np.bincount(Tf, weights=gt.ravel(), minlength=self.N)
         gs[self.line] += np.einsum("ik,ik->i", gw, self.D[self.line, :2])
         gVs = np.bincount(Tf, weights=gV.ravel(), minlength=self.N)
@@ -361,19 +376,19 @@ class DropProblem:
         c3 = d_0 d_1 d_2 D_0 . C_0. Corner by corner ((3, M) coordinate-major arrays, as in
         :meth:`_evaluate_fused`): the three corner cross products cost what one volume
         evaluation's gathers and cross product do."""
-        X = self._X0c + s * self._Dc
+        X = self._X0c + self._amp(s) * self._Dc
         XT = X[:, self._TT]
         A0, A1, A2 = XT[:, 0], XT[:, 1], XT[:, 2]
         c12, c20, c01 = cross_rows(A1, A2), cross_rows(A2, A0), cross_rows(A0, A1)
         Dt, C = self._Dtc, self._Cc
         g0, g1, g2 = dot_rows(Dt[:, 0], c12), dot_rows(Dt[:, 1], c20), dot_rows(Dt[:, 2], c01)
-        T0, T1, T2 = self._TT
+        T0, T1, T2 = self._TTu
         if gV is None:
             gV = (np.bincount(T0, weights=g0, minlength=self.N)
                   + np.bincount(T1, weights=g1, minlength=self.N)
                   + np.bincount(T2, weights=g2, minlength=self.N)) / 6.0
         d = gV / _vdot(gV, gV)
-        d0, d1, d2 = d[self._TT]
+        d0, d1, d2 = d[self._TTu]
         # sums by einsum, not BLAS dot: OpenBLAS threads its ddot above ~10^4 entries, and
         # on a busy machine the thread hand-off cost ~14 ms per product (measured, M = 60k)
         ein = np.einsum
