@@ -211,6 +211,7 @@ def _solve_half(problem, m, half, n, s0, state):
              for k, v in prob.parts(s).items()}
     return _level(problem, m, n, X, s[half.of_full], parts, p, info, q, maint), None
 
+
 def _one_family(sols, ns, problem):
     """If the quality maintenance rebuilt one level's mesh, rebuild the others' as well:
     Richardson extrapolation needs one mesh family (the h^2 coefficient of a rebuilt mesh

@@ -12,8 +12,9 @@ within it (their directions have no y part).
 
 The ring meshes of round starts are not mirror symmetric (the zipper stitches every sextant
 alike, a rotation pattern); the stretched, equiangulated starts of narrow bands were, at
-every ring count and stretch tried (8-80 rings, 1.2-2.0). :func:`half_mesh` checks and
-returns None otherwise.
+every ring count and stretch tried (8-80 rings, 1.2-2.0), some with edge flips across the
+plane (their triangles across are halved at a foot tied to its vertex, see
+:func:`half_mesh`). :func:`half_mesh` checks and returns None where there is no half.
 """
 
 from __future__ import annotations
@@ -33,10 +34,12 @@ class HalfMesh:
 
     Attributes
     ----------
-    X, D : ndarray (Nh, 3)
-        Positions and move directions of the half's vertices (y = 0 exactly on the plane).
+    X, D : ndarray (Nh + feet, 3)
+        Positions and move directions of the half's vertices (y = 0 exactly on the plane),
+        then of the feet on the plane of the triangles across (if any).
     T : ndarray (Mh, 3)
-        Its triangles (half-vertex indices), every triangle of the whole mesh with y >= 0.
+        Its triangles (indices into X): every triangle of the whole mesh with y >= 0 and
+        the y >= 0 half of every triangle across the plane.
     line : ndarray
         Its contact-line vertices, from the +x axis to the -x axis.
     vertices : ndarray (Nh,)

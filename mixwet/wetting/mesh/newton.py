@@ -24,7 +24,7 @@ import threading
 
 import numpy as np
 
-from ...errors import ConvergenceError
+from ...errors import ConvergenceError, InputError
 from .geometry import AREA, GRAVITY, VOLUME, axis_gradient, cross_rows, dot_rows, in_moves, total
 from .wall import WallField, wall_energy, wall_terms
 
@@ -67,7 +67,7 @@ class DropProblem:
         self.bond, self.wall, self.V0 = float(bond), wall, float(V0)
         self.groove = groove
         if tie is not None and groove is not None:
-            raise ValueError("tied vertices on grooves")
+            raise InputError("tie", "an array", "None on grooves (the line rides on z = f(y))")
         self._tie = tie
         self.N = len(X0) if tie is None else int(tie.max()) + 1
         M = len(T)
