@@ -217,6 +217,33 @@ def test_band_edge_error_counts_the_edges_a_double_crossing_leaves_uncertain():
     assert two["estimate"] == pytest.approx(4 * two["per_edge"])
 
 
+def test_band_edge_error_counts_edges_with_the_wider_slope_where_it_is_flatter():
+    """The angles' one-edge step scatters (up to 3x between neighbours, and the seed grid's
+    90 % ideal drop picked edges 558, 559 or 561 for input changes of 1e-9 deg while its
+    one-edge step counted 1 edge): the count takes the flatter of that step and the slope
+    per edge over the coarse probes."""
+    from types import SimpleNamespace as NS
+
+    from mixwet.wetting.mesh.substrates.effective import band_edge_error
+
+    def res(th, raw):   # outputs changing by 1e-3 per edge; the angle error from the raw levels
+        keys = dict(base_diameter_parallel=1.0, base_diameter_perpendicular=1.0 + th * 1e-3,
+                    height=1.0, contact_area=1.0, energy=1.0)
+        return NS(extra={"raw": {"contact_angle_perpendicular": raw}},
+                  contact_angle_perpendicular=th, **keys)
+
+    # raw levels converging at first order (an angle error of about 0.13 deg); one-edge step 0.8
+    hi, lo = (99.9, res(99.9, [99.5, 99.7, 99.8])), (100.7, res(100.7, [100.3, 100.5, 100.6]))
+    e = band_edge_error(hi, lo, 100.0)
+    assert e["uncertain_edges"] == math.ceil(e["angle_error_deg"] / 0.8)
+    flat = band_edge_error(hi, lo, 100.0, slope=-0.1)
+    assert flat["uncertain_edges"] == math.ceil(flat["angle_error_deg"] / 0.1)
+    assert flat["uncertain_edges"] > e["uncertain_edges"]
+    # a steeper slope than the one-edge step, or a rising one, leaves the count alone
+    assert band_edge_error(hi, lo, 100.0, slope=-2.0)["uncertain_edges"] == e["uncertain_edges"]
+    assert band_edge_error(hi, lo, 100.0, slope=0.5)["uncertain_edges"] == e["uncertain_edges"]
+
+
 @pytest.mark.slow
 def test_effective_band_is_stable_under_round_off(monkeypatch):
     """The catalogue CD-R drop of the grooved main job (test_mesh_grooved_aspect.SCENE):

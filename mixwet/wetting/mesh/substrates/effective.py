@@ -523,7 +523,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         j, r, search = _edge_search(at_edge, lim, j_first, j_min, j_max, scene, falling,
                                     noise=_angle_error)
         refinement = "edge search: " + search
-        band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges))
+        band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges), falling)
         stages = [(COARSE_STAGE, j0, slope if slope is not None else 0.0),
                   (0, j, edges[j][0] - edges[j - 1][0])]
         # the angle across converges more slowly than the outputs (O(h), and pre-asymptotic
@@ -531,7 +531,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         # more than tol allows and one doubling of the rings is predicted to bring it within
         # tol, the edge is searched again on the doubled level set, from this edge
         while rings is None:
-            n_next = _refined_level_set(edges[j], edges[j - 1], lim, band, tol_asked)
+            n_next = _refined_level_set(edges[j], edges[j - 1], lim, band, tol_asked, falling)
             if n_next is None:
                 break
             # the first step's slope: the coarse probes' (a difference over many edges; the
@@ -552,7 +552,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
                 break
             j, r = j_n, r_n
             refinement += f"; on {n_next // 2}-{2 * n_next} rings: " + search
-            band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges))
+            band = band_edge_error(edges[j], edges[j - 1], lim, _angles(edges), falling)
             stages.append((n_next, j, edges[j][0] - edges[j - 1][0]))
         b = j * sub.pitch + off
     else:
@@ -621,15 +621,16 @@ _BAND_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height",
               "contact_area", "energy")
 
 
-def band_edge_error(at_hi, at_lo, lim, solved=None) -> dict:
+def band_edge_error(at_hi, at_lo, lim, solved=None, slope=None) -> dict:
     """Uncertainty of the outputs from the choice of the pinning edge [-].
 
     The answer is the edge j with theta(j) <= lim < theta(j - 1); each theta carries an
     error dtheta (:func:`_angle_error`). Where both lie further from the limit than their
     errors, the edge is certain. Otherwise the true edge may lie up to
     k = ceil(max(dtheta) / s) edges away, s = theta(j - 1) - theta(j) the angle step per
-    edge, and the estimate is k times the largest relative change of an output between the
-    two edges (base diameters, height, contact area, energy).
+    edge (or the flatter ``slope`` per edge over many edges: one-edge steps scatter by up to
+    3x between neighbours), and the estimate is k times the largest relative change of an
+    output between the two edges (base diameters, height, contact area, energy).
 
     Parameters
     ----------
@@ -642,6 +643,9 @@ def band_edge_error(at_hi, at_lo, lim, solved=None) -> dict:
         more than once (a rise within the angles' errors, see :func:`_edge_search`), k is at
         least the distance from edge j to the farthest crossing
         (:func:`_crossing_span`).
+    slope : float, optional
+        The angle across's slope per edge [deg] over the coarse probes (negative: falling
+        as the band widens); where flatter than the one-edge step, it counts the edges.
 
     Returns
     -------
@@ -653,6 +657,8 @@ def band_edge_error(at_hi, at_lo, lim, solved=None) -> dict:
     e_hi, e_lo = _angle_error(r_hi), _angle_error(r_lo)
     per_edge = max(abs(getattr(r_hi, k) / getattr(r_lo, k) - 1.0) for k in _BAND_KEYS)
     step = th_lo - th_hi
+    if slope is not None and slope < 0:
+        step = min(step, -slope)
     if th_hi + e_hi <= lim < th_lo - e_lo:
         k = 0
     else:
@@ -687,7 +693,7 @@ def _crossing_span(solved, lim) -> int:
 _EDGE_MAX_RINGS = 40
 
 
-def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
+def _refined_level_set(at_hi, at_lo, lim, band, tol, slope=None) -> int | None:
     """Middle ring count of the level set on which to search the pinning edge again, or None.
 
     The edge estimate ``band`` (:func:`band_edge_error`) plus the mesh estimate of the edge's
@@ -712,6 +718,8 @@ def _refined_level_set(at_hi, at_lo, lim, band, tol) -> int | None:
     step = th_lo - th_hi
     if step <= 0:
         return None
+    if slope is not None and slope < 0:
+        step = min(step, -slope)      # as band_edge_error counts
     k = 0 if th_hi + e_next <= lim < th_lo - e_next else math.ceil(e_next / step)
     if mesh / 4.0 + k * band["per_edge"] > tol:
         return None
