@@ -656,18 +656,25 @@ def band_edge_error(at_hi, at_lo, lim, solved=None, slope=None) -> dict:
     (th_hi, r_hi), (th_lo, r_lo) = at_hi, at_lo
     e_hi, e_lo = _angle_error(r_hi), _angle_error(r_lo)
     per_edge = max(abs(getattr(r_hi, k) / getattr(r_lo, k) - 1.0) for k in _BAND_KEYS)
-    step = th_lo - th_hi
-    if slope is not None and slope < 0:
-        step = min(step, -slope)
-    if th_hi + e_hi <= lim < th_lo - e_lo:
-        k = 0
-    else:
-        k = math.ceil(max(e_hi, e_lo) / step) if step > 0 else math.inf
+    k = _uncertain_edges(th_hi, th_lo, e_hi, e_lo, lim, slope)
     if solved:
         k = max(k, _crossing_span(solved, lim))
     est = k * per_edge if k else 0.0
     return {"angle_error_deg": max(e_hi, e_lo), "uncertain_edges": k, "per_edge": per_edge,
             "estimate": float(est)}
+
+
+def _uncertain_edges(th_hi, th_lo, e_hi, e_lo, lim, slope=None):
+    """Edges by which angles th_hi, th_lo [deg] at edges j, j - 1 with errors e_hi, e_lo
+    leave the crossing of ``lim`` uncertain: 0 where both are further from it than their
+    errors, else ceil(max error / step), the step the flatter of th_lo - th_hi and a falling
+    ``slope`` per edge (inf where the angles do not fall)."""
+    if th_hi + e_hi <= lim < th_lo - e_lo:
+        return 0
+    step = th_lo - th_hi
+    if slope is not None and slope < 0:
+        step = min(step, -slope)
+    return math.ceil(max(e_hi, e_lo) / step) if step > 0 else math.inf
 
 
 def _crossing_span(solved, lim) -> int:
@@ -715,12 +722,9 @@ def _refined_level_set(at_hi, at_lo, lim, band, tol, slope=None) -> int | None:
     for r in (r_hi, r_lo):
         a = np.asarray(r.extra["raw"]["contact_angle_perpendicular"], float)
         e_next = max(e_next, 1.25 * abs(a[-1] - a[-2]) / 2.0)
-    step = th_lo - th_hi
-    if step <= 0:
+    if th_lo <= th_hi:
         return None
-    if slope is not None and slope < 0:
-        step = min(step, -slope)      # as band_edge_error counts
-    k = 0 if th_hi + e_next <= lim < th_lo - e_next else math.ceil(e_next / step)
+    k = _uncertain_edges(th_hi, th_lo, e_next, e_next, lim, slope)
     if mesh / 4.0 + k * band["per_edge"] > tol:
         return None
     return 2 * n1
