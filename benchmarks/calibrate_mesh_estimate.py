@@ -184,7 +184,8 @@ def striped_grid(path, delta_factor=0.1):
             try:
                 r = solve_mesh(sc, delta=delta, **kw)
             except Exception as e:  # noqa: BLE001 - a refused solve is a row of the table
-                rows.append(row | dict(note=type(e).__name__))
+                rows.append(row | dict(note=type(e).__name__,
+                                       wall=round(time.perf_counter() - t0, 4)))
                 continue
             true = {k: abs(v / ref[k] - 1.0) for k, v in _values(r).items()}
             worst = max(true, key=true.get)
@@ -204,8 +205,10 @@ def striped_grid(path, delta_factor=0.1):
     for mode in ("rings", "tol"):
         q = np.array([r["ratio"] for r in rows if r["mode"] == mode and "ratio" in r])
         refused = sum(1 for r in rows if r["mode"] == mode and r["note"])
+        wall = sum(r["wall"] for r in rows if r["mode"] == mode)
         print(f"{mode}: {len(q)} solves, true/estimate median {np.median(q):.3f}, "
-              f"max {q.max():.3f}, above 1: {int((q > 1).sum())}; refused: {refused}")
+              f"max {q.max():.3f}, above 1: {int((q > 1).sum())}; refused: {refused}; "
+              f"wall time {wall:.1f} s (refused solves included)")
         for name, keep in (("resolved", lambda x: x <= 1.0), ("not resolved", lambda x: x > 1.0)):
             q = np.array([r["ratio"] for r in rows if r["mode"] == mode and "ratio" in r
                           and keep(r["stripe_resolution"])])

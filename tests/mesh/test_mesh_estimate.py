@@ -5,6 +5,8 @@ gravity, and the axisymmetric Young-Laplace solution (mixwet.wetting.axisym.solv
 tol 1e-11, i.e. 1e-6 of the smallest tolerance checked here) with gravity.
 """
 
+import math
+
 import pytest
 
 from mixwet.wetting.axisym import solve_axisym
@@ -83,3 +85,29 @@ def test_apex_height_fitted_with_its_log_term(theta, bond):
     r8 = solve_mesh(sc, rings=8)
     raw8 = r8.extra["raw"]["height"]
     assert r8.height == pytest.approx((4.0 * raw8[2] - raw8[1]) / 3.0, rel=1e-14)
+
+
+def test_four_level_estimate_of_a_log_law_output():
+    # synthetic levels r(h) = 1 + h^2 (0.3 + 0.2 ln h) + 0.5 h^3: the log-law fits of
+    # (n/4, n/2, n) and (n/2, n, 2n) leave O(h^3) errors 8x apart, and the estimate
+    # 3 |fit - fit_coarser| / 7 is 3x the finer fit's error (the GCI's Fs = 3, order 3)
+    from mixwet.wetting.mesh.richardson import extrapolate_levels
+
+    def row(n):
+        h = 1.0 / n
+        v = 1.0 + h * h * (0.3 + 0.2 * math.log(h)) + 0.5 * h ** 3
+        return {"vals": {"base_diameter_parallel": v, "height": 2.0 * v, "energy": 1.0 + h * h},
+                "hex": True}
+
+    levels = [16, 32, 64]
+    keys, best, err, _ = extrapolate_levels([row(n) for n in levels], levels, True,
+                                            ("base_diameter_parallel",), coarser=(8, row(8)))
+    for k, scale in (("base_diameter_parallel", 1.0), ("height", 2.0)):
+        i = keys.index(k)
+        true = abs(best[i] - scale)
+        assert true <= err[i] <= 3.5 * true, (k, true, err[i])
+    # without the coarser level the estimate is the log correction's size, 5x larger here
+    _, _, err3, _ = extrapolate_levels([row(n) for n in levels], levels, True,
+                                       ("base_diameter_parallel",))
+    i = keys.index("base_diameter_parallel")
+    assert err3[i] > 3 * err[i]

@@ -143,3 +143,24 @@ def test_striped_plan_falls_back_to_the_floor_when_the_line_is_not_resolved(monk
     assert plan_rings(1e-3, 60.0, 0.0, "striped", pb.resolved_from()) == 12
     r = solve_problem(pb, 1e-3)
     assert r.extra["levels"] == [10, 20, 40]
+
+
+def test_striped_four_level_estimate_bounds_the_diameters_at_1e_5():
+    # smoothed over 0.3 the level n1/4 resolves the edges: the spoke diameter and the apex
+    # height get the two-fit estimate, and the plan (C n^-3 law) starts at 20/40/80 instead
+    # of the 44/88/176 that the log correction's size (10-37x the error) asked for
+    r = solve_mesh(STRIPED, tol=1e-5, delta=0.3)
+    n1 = r.extra["levels"][1]
+    assert r.extra["four_level_estimate_rings"] == n1 // 4
+    assert n1 <= 48, r.extra["levels"]
+    err = max(abs(r.base_diameter_parallel / STRIPED_D[0] - 1),
+              abs(r.base_diameter_perpendicular / STRIPED_D[1] - 1))
+    assert r.converged and err <= r.error_estimate <= 1e-5, (err, r.error_estimate)
+
+
+def test_four_level_estimate_needs_a_coarse_level_that_resolves_the_smoothing():
+    # the default smoothing (0.1) at 10/20/40: the 5-ring level's line spacing (~0.5) does
+    # not resolve it, so the spoke diameter keeps the log correction's size as estimate
+    r = solve_mesh(STRIPED, tol=1e-3)
+    assert r.extra["levels"] == [10, 20, 40]
+    assert r.extra["four_level_estimate_rings"] is None

@@ -30,6 +30,7 @@ from .richardson import (
     check_asymptotic,
     estimate,
     extrapolate_levels,
+    four_level_keys,
     next_rings,
     plan_rings,
     rings_for_tol,
@@ -319,13 +320,40 @@ def _cheaper_refinement(n1: int, n_new: int) -> int:
     return 2 * n1 if vertices(4 * n1) <= fresh else n_new
 
 
+# the coarsest level of the four-level estimate: below it the log-law fits of the coarser
+# triple are not in their asymptotic range (the 4-ring level has 61 vertices)
+_FOUR_LEVEL_MIN = 4
+
+
+def _coarser_level(problem: MeshProblem, sols: dict, n1: int, spoke: tuple,
+                   extrapolate: bool) -> MeshLevel | None:
+    """The level n1/4 of a striped problem's four-level estimate
+    (:func:`.richardson.four_level_keys`), solved here if needed (without seeds, so that
+    the three levels above stay as they are), or None: not striped, no spoke diameter,
+    n1/4 below 4 rings, not a self-similar level, or its contact line too coarse to
+    resolve the stripe-edge smoothing (there the coarser fit is not in its asymptotic
+    range: on held-out stripes smoothed over 0.08 its estimate fell to a seventh of the
+    apex height's true error)."""
+    n0 = n1 // 4
+    if (problem.resolution_law != "striped" or not spoke or not extrapolate
+            or n0 < _FOUR_LEVEL_MIN or problem.feature_length is None):
+        return None
+    if n0 not in sols:
+        sols[n0] = solve_level(problem, n0)
+    lv = sols[n0]
+    if not lv.self_similar or _line_spacing(lv) > problem.feature_length:
+        return None
+    return lv
+
+
 @dataclass(frozen=True, eq=False)
 class Extrapolation:
     """Richardson extrapolation of the levels (:func:`.richardson.extrapolate_levels`).
 
     ``keys`` the output names, ``best`` their extrapolated values, ``raw`` (levels, keys)
     the per-level values, ``error`` the relative error estimate [-]
-    (:func:`.richardson.estimate`), ``rings`` the levels' ring counts.
+    (:func:`.richardson.estimate`), ``rings`` the levels' ring counts, ``coarser`` the
+    ring count of the four-level estimate's extra level n1/4 (None: not used).
     """
 
     keys: list
@@ -333,6 +361,7 @@ class Extrapolation:
     raw: np.ndarray
     error: float
     rings: list
+    coarser: int | None = None
 
 
 def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = False,
@@ -356,6 +385,7 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
     """
     scene = problem.scene
     sols = {} if known is None else known
+    tried = []    # (n1, estimate) of the misses so far
     on_surface = problem.surface is not None
     law = problem.resolution_law
     if law == "striped" and not striped_resolved(problem.resolved_from()):
@@ -377,12 +407,15 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         lv = [sols[n] for n in ns]
         spoke = () if problem.isotropic or not all(s.self_similar for s in lv) else (
             "base_diameter_parallel",)
+        coarser = _coarser_level(problem, sols, n1, spoke, extrapolate)
         keys, best, err_vec, raw = extrapolate_levels(
             [s.richardson_row() for s in lv], ns, extrapolate, spoke,
-            calibrated=problem.resolution_law == "flat")
+            calibrated=problem.resolution_law == "flat",
+            coarser=None if coarser is None else (coarser.rings, coarser.richardson_row()))
         if problem.order_check_below is not None:
             # lines pinned at groove or stripe edges: levels need not converge like h^2
-            err_vec = observed_order_error(raw, err_vec, keys, skip=spoke,
+            skip = spoke if coarser is None else four_level_keys(spoke, n1)
+            err_vec = observed_order_error(raw, err_vec, keys, skip=skip,
                                            below=problem.order_check_below)
         err = estimate(keys, best, err_vec)
         if law == "striped" and not fixed and _line_spacing(lv[0]) > problem.feature_length:
@@ -395,14 +428,16 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         if err <= tol or fixed:
             break
         n_new = _cheaper_refinement(n1, next_rings(n1, err, tol, float(scene.contact_angle),
-                                                   problem.bond, law))
+                                                   problem.bond, law, tried))
+        tried.append((n1, err))
         if 2 * n_new > MAX_RINGS:
             raise ConvergenceError(f"mesh error estimate {err:.2g} above tol = {tol:g} at the "
                                    f"finest allowed resolution ({MAX_RINGS} rings)", len(ns),
                                    err, {"scene": scene, "levels": ns})
         n1 = n_new
     check_asymptotic(keys, best, raw, err, ns, scene)
-    return [sols[n] for n in ns], Extrapolation(keys, best, raw, err, ns)
+    return [sols[n] for n in ns], Extrapolation(keys, best, raw, err, ns,
+                                                None if coarser is None else coarser.rings)
 
 
 def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation,
@@ -438,6 +473,7 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
         "coarsest_line_spacing_m": _line_spacing(levels[0]) * L,
         "volume_error": float(abs(raw[-1][keys.index("volume")] - 1.0)),
         "extrapolated": bool(extrapolate),
+        "four_level_estimate_rings": ex.coarser,
         **problem.record,
     }
     if "continuation" in levels[0].newton:

@@ -14,7 +14,8 @@ import numpy as np
 from ...errors import ConvergenceError
 
 __all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate", "striped_resolved",
-           "extrapolate_levels", "calibrated_coefficients", "estimate", "check_asymptotic", "observed_orders"]
+           "extrapolate_levels", "four_level_keys", "calibrated_coefficients", "estimate",
+           "check_asymptotic", "observed_orders"]
 
 # Safety factor of the grid convergence index for two-grid estimates with an assumed order
 # (Roache, "Quantification of uncertainty in computational fluid dynamics", Annu. Rev. Fluid
@@ -72,13 +73,15 @@ _PLAN_MARGIN = 1.25
 
 
 # Law of the error estimate on stripes whose edge smoothing the coarsest level resolves,
-# E(n1) ~ B n1^-2 with the spoke diameter's h^2 ln h correction setting it: B = est n1^2
-# was 0.020-0.059 on the 5 of the 8 held-out striped scenes whose estimate converges
-# (benchmarks/calibrate_mesh_estimate.py --striped-grid --delta-factor 0.3, n1 12-64), 0.05-
-# 0.57 on the other 3, whose misses re-plan; B is the first group's upper end. The plan's
-# ring counts are multiples of 4 (levels n1/2, n1, 2 n1 all even): an odd coarsest level
-# had 3-18 times the estimate of its even neighbours on the benchmark's striped scene.
-_STRIPE_B = 0.06
+# E(n1) ~ C n1^-3 (the contact area's three-level GCI and the log-law fits' four-level
+# one, :func:`extrapolate_levels`, set it): C = est n1^3 over n1 = 12-32 on the 5 of the 8
+# held-out striped scenes whose estimate converges (benchmarks/calibrate_mesh_estimate.py
+# --striped-grid --delta-factor 0.3) was 0.18-0.83, median 0.47, quartiles 0.36 and 0.54;
+# C is that median, so about half of the first tries miss and re-plan with the law scaled
+# to the miss (:func:`next_rings`). The plan's ring counts are multiples of 4 (levels
+# n1/2, n1, 2 n1 all even): an odd coarsest level had 3-18 times the estimate of its even
+# neighbours on the benchmark's striped scene.
+_STRIPE_C = 0.47
 # the coarsest n1 of that grid (below it the law and the estimate's safety are unmeasured)
 _STRIPE_MIN_RINGS = 8
 _MIN_PLAN_RINGS = 4
@@ -139,7 +142,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
     is below tol / 1.25. "striped" with ``resolved_from`` below
     the 20-ring floor (stripes whose edge smoothing the coarsest level resolves from that
     n1 on, :meth:`.problem.MeshProblem.resolved_from`): the smallest multiple of 4, at least
-    that and 8, with 1.25 B n1^-2 <= tol (B = 0.06). Otherwise ("uncalibrated", grooves;
+    that and 8, with 1.25 C n1^-3 <= tol (C = 0.47). Otherwise ("uncalibrated", grooves;
     stripes not resolved below the floor): the old h^2 law with its 20-ring floor
     (:func:`rings_for_tol`).
 
@@ -159,13 +162,13 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
     (8, 16, 34)
     >>> [plan_rings(t, 60.0, 0.0, "striped", 8) for t in (1e-3, 1e-4, 1e-5)]
-    [12, 28, 88]
+    [12, 20, 40]
     >>> plan_rings(1e-3, 60.0, 0.0, "striped", 24), plan_rings(1e-3, 60.0, 0.0, "striped")
     (20, 20)
     """
     if law == "striped" and striped_resolved(resolved_from):
         n = 4 * math.ceil(max(resolved_from, _STRIPE_MIN_RINGS) / 4)
-        while n < 128 and _PLAN_MARGIN * _STRIPE_B / n ** 2 > tol:
+        while n < 128 and _PLAN_MARGIN * _STRIPE_C / n ** 3 > tol:
             n += 4
         return n
     if law != "flat":
@@ -180,7 +183,7 @@ def striped_resolved(resolved_from) -> bool:
 
 
 def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
-               bond: float = 0.0, law: str = "flat") -> int:
+               bond: float = 0.0, law: str = "flat", tried=()) -> int:
     """Middle ring count of the next try when the estimate ``err`` [-] missed ``tol`` [-].
 
     With the scene and the "flat" law: the calibrated law scaled to the measured estimate,
@@ -188,8 +191,13 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     outputs fall as h^2, aim there with 15 % margin. Never more than doubling (a coarse
     estimate may be pre-asymptotic and far too large), at least n1 + 2.
 
-    On resolved stripes (``law`` "striped") the estimate's B n^-2 law (:func:`plan_rings`)
-    scaled to the measured estimate, for tol / 1.25, on multiples of 4.
+    On resolved stripes (``law`` "striped") the estimate's C n^-3 law (:func:`plan_rings`)
+    scaled to the measured estimate, for tol / 1.25, on multiples of 4; with ``tried``,
+    the (n1, estimate) pairs of the earlier tries, scaled to the smallest estimate of all.
+    A finer try whose estimate rose is dominated by lines pinning at the stripe edges,
+    not by the mesh size: on the held-out 95 deg drop on 110 deg stripes (tol 1e-4) the
+    estimate went 1.1e-4 at n1 = 56, 4.8e-4 at 64 and 6.2e-5 at 68, and scaling to the
+    4.8e-4 went on to 64/128/256 rings (17 s).
 
     Examples
     --------
@@ -198,13 +206,17 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     >>> next_rings(12, 1.2e-4, 1e-4, law="striped"), next_rings(8, 1.0, 1e-4, law="striped")
     (16, 16)
     >>> next_rings(24, 1.8e-5, 1e-5, law="striped")
-    36
+    32
+    >>> next_rings(64, 4.8e-4, 1e-4, law="striped", tried=[(56, 1.14e-4)])
+    68
     >>> next_rings(8, 2e-3, 1e-3, 60.0, 0.0)
     12
     """
     hi = 2 * n1
-    if law == "striped":   # the B n^-2 law scaled to the miss, tol / 1.25, multiples of 4
-        return min(hi, max(n1 + 4, 4 * math.ceil(n1 * math.sqrt(_PLAN_MARGIN * err / tol) / 4)))
+    if law == "striped":   # the C n^-3 law scaled to the miss, tol / 1.25, multiples of 4
+        n_at, e_at = min([*tried, (n1, err)], key=lambda t: t[1])
+        n = n_at * (_PLAN_MARGIN * e_at / tol) ** (1.0 / 3.0)
+        return min(hi, max(n1 + 4, 4 * math.ceil(n / 4 - 1e-9)))
     if theta_deg is None or law != "flat":
         return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
     scale = err / predicted_estimate(n1, theta_deg, bond)
@@ -275,7 +287,7 @@ def calibrated_coefficients(keys, n1: int) -> np.ndarray:
     return np.array([ch if k == "height" else ci for k in keys])
 
 
-def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False):
+def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False, coarser=None):
     """Richardson over the levels: h^2 for lengths, areas, energy and pressure (linear
     elements); (h, h^2) for the contact angles, whose raw error is O(h); (h^2, h^2 ln h)
     for the outputs in ``log_keys``.
@@ -296,7 +308,15 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
     ``calibrated`` (flat substrates, the "flat" resolution law): on self-similar ring
     families the coefficients of :func:`calibrated_coefficients` replace the GCI's, and from
     n1 = 16 on the apex height, a point value whose raw error goes as h^2 (a + b ln n), is
-    fitted to (1, h^2, h^2 ln h), its estimate the size of that fit's log correction."""
+    fitted to (1, h^2, h^2 ln h), its estimate the size of that fit's log correction.
+
+    ``coarser`` (rings, row) of a level n1/4 below the three (stripes whose smoothing
+    that level resolves, :func:`four_level_keys`): the log-law outputs, the spoke diameter
+    and from n1 = 16 on the apex height, are fitted on both triples (n1/4, n1/2, n1) and
+    (n1/2, n1, 2 n1), and their estimate is the two-grid GCI of those fits with assumed
+    order 3, Fs |fit - fit_coarser| / 7, instead of the size of the log correction (a raw
+    h^2 ln h sequence changes direction where a + b ln h crosses zero: no floor from its
+    last change)."""
     keys = list(sols[0]["vals"])
     raw = np.array([[sol["vals"][k] for k in keys] for sol in sols])   # (levels, keys)
     h = 1.0 / np.array(levels, float)
@@ -335,8 +355,15 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
         ang = np.linalg.solve(A, raw)[0]
         if log_keys:
             fit = _log_fit(h, raw)
+            four = four_level_keys(log_keys, levels[1]) if coarser is not None else ()
+            if four:
+                rows_c = np.vstack([[coarser[1]["vals"][k] for k in keys], raw[:2]])
+                fit_c = _log_fit(1.0 / np.array([coarser[0], *levels[:2]], float), rows_c)
             for i, k in enumerate(keys):
-                if k in log_keys:
+                if k in four:
+                    err_vec[i] = _GCI_FS * abs(fit[i] - fit_c[i]) / 7.0
+                    best[i] = fit[i]
+                elif k in log_keys:
                     err_vec[i] = abs(fit[i] - best[i])
                     best[i] = fit[i]
     else:
@@ -348,6 +375,22 @@ def extrapolate_levels(sols, levels, extrapolate, log_keys=(), calibrated=False)
         if k.startswith("contact_angle"):
             best[i] = ang[i]
     return keys, best, err_vec, raw
+
+
+def four_level_keys(log_keys, n1: int) -> tuple:
+    """Outputs whose estimate comes from two log-law fits when a level n1/4 is given
+    (:func:`extrapolate_levels`): the ``log_keys`` and, from n1 = 16 on, the apex height.
+
+    Examples
+    --------
+    >>> four_level_keys(("base_diameter_parallel",), 12), four_level_keys((), 16)
+    (('base_diameter_parallel',), ())
+    >>> four_level_keys(("base_diameter_parallel",), 16)
+    ('base_diameter_parallel', 'height')
+    """
+    if not log_keys:
+        return ()
+    return tuple(log_keys) + (("height",) if n1 >= _LOG_HEIGHT_RINGS else ())
 
 
 def _log_fit(h, raw):

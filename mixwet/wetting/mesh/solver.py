@@ -130,7 +130,9 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         quality, ``mesh_maintenance`` (per level: rebuilt or not, edge flips, min quality and
         angle before / after, see :func:`.maintenance.maintain_quality`) and the Newton residual
         history; on stripes ``stripe_resolution``, the coarsest level's contact-line spacing
-        over the edge smoothing (:func:`.substrates.chemical.stripe_resolution`).
+        over the edge smoothing (:func:`.substrates.chemical.stripe_resolution`) and
+        ``four_level_estimate_rings``, the extra coarse level n1/4 of the log-law outputs'
+        estimate (None where it was not used, :func:`.richardson.extrapolate_levels`).
 
     Raises
     ------
