@@ -198,9 +198,10 @@ def _step_mesh(out: Path, quick: bool, res: dict):
     d = out / "mesh"
     d.mkdir(exist_ok=True)
     # best of 5 for both codes: Evolver's clock on its 182-vertex run varied 9.0-13.8 ms
-    # between full runs with best of 3. The user's path (solve(tol)): best of 3; --quick
+    # between full runs with best of 3, mixwet's striped 1e-3 solve 24.8-40.5 ms. The
+    # user's path (solve(tol)) also best of 5; --quick
     # leaves out tol 1e-5 (6-10 s per call on the flat scenes and the striped one)
-    args = ["--out", str(d), "--repeat", "1" if quick else "5", "--user-repeat", "1" if quick else "3",
+    args = ["--out", str(d), "--repeat", "1" if quick else "5", "--user-repeat", "1" if quick else "5",
             "--user-tols", "1e-3,1e-4" if quick else "1e-3,1e-4,1e-5"]
     rc, s = _sh([sys.executable, str(scripts_dir() / "bench_mesh.py"), *args], out / "logs" / "mesh.log")
     res["mesh"] = {"rc": rc, "seconds": s, "args": " ".join(args[2:])}
