@@ -27,7 +27,8 @@ Method (each forward solve is a mesh solve costing seconds, so few are used):
    O_i is monotone; it is bracketed by secant steps from the start (1.3x the predicted
    distance, at most 4x the last step) and solved by Brent's method
    (:func:`scipy.optimize.brentq`) to ``xtol`` = a third of the angle error the forward
-   tolerance causes (at least 1e-4 deg). The slopes are then replaced by local secants at
+   solves cause, by their tolerance or by the resolution sigma_i of the bracket's two solves
+   (below) where that is larger (at least 1e-4 deg). The slopes are then replaced by local secants at
    the answer and the fit repeated (from the solved points) where they differ by > 30 %.
 4. Checks: c must rise with theta over the solved points of the answer's regime (model
    branch: explicit or effective grooves, pinning state) to within the solves' resolution,
@@ -501,9 +502,13 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
                                len(cache), float("nan"), {"samples": _rows(cache)})
     bracket = next((p0[0], p1[0]) for p0, p1 in zip(pts, pts[1:], strict=False)
                    if p0[1] <= 0.0 <= p1[1])
-    # xtol: a third of the angle error the forward tolerance causes through the slopes
+    # xtol: a third of the angle error the forward solves cause through the slopes, by the
+    # tolerance asked or by the bracket's resolution sigma where that is larger (a root
+    # resolved below the solves' own resolution only chases their pinning steps)
     dth_fwd = _angle_error(meas, slopes, w, {k: ftol * meas[k] for k in meas})
-    xtol = max(dth_fwd / 3.0, 1e-4)
+    ends = (F(bracket[0]), F(bracket[1]))
+    dth_res = _angle_error(meas, slopes, w, {k: max(e.sigma[k] for e in ends) for k in meas})
+    xtol = max(dth_fwd / 3.0, dth_res / 3.0, 1e-4)
     theta = _brent(c, bracket, xtol, cache)
     # refresh the slopes to local secants at the answer and refit (the first probes may lie
     # far away, where an observable's trend differs); the fit stands when they agree to 30 %
