@@ -175,7 +175,7 @@ def test_round_trip_contact_area_alone():
 # regime from extra["grooves"] / extra["pinning"]. Checks what the inverse does with maps the
 # mesh tier may produce (a gap between regimes, a fold, failures), in milliseconds.
 
-def _fake_solve(monkeypatch, dpar, dper, regime=lambda th: "Gibbs limit", fail=()):
+def _fake_solve(monkeypatch, dpar, dper, regime=lambda th: "Gibbs limit", fail=(), err=1e-4):
     import types
 
     import mixwet.wetting.solve as solve_mod
@@ -191,8 +191,8 @@ def _fake_solve(monkeypatch, dpar, dper, regime=lambda th: "Gibbs limit", fail=(
         a, b = dpar(th), dper(th)
         return types.SimpleNamespace(
             base_diameter_parallel=a, base_diameter_perpendicular=b,
-            contact_area=math.pi / 4 * a * b, error_estimate=1e-4, spreads=False,
-            converged=True, extra={"grooves": "effective", "pinning": regime(th)})
+            contact_area=math.pi / 4 * a * b, error_estimate=err, spreads=False,
+            converged=err <= 1e-3, extra={"grooves": "effective", "pinning": regime(th)})
 
     monkeypatch.setattr(solve_mod, "solve", fake)
     return calls
@@ -213,6 +213,30 @@ def test_fake_linear_map_is_inverted_exactly(monkeypatch):
     assert r.dtheta_ddiameter_parallel == pytest.approx(-1 / 50e-6, rel=1e-9)
     assert r.dtheta_ddiameter_perpendicular == pytest.approx(1 / 20e-6, rel=1e-9)
     assert len(set(calls)) == r.iterations <= 8
+
+
+def test_fake_root_is_resolved_to_the_forward_solves_resolution_only(monkeypatch):
+    # a curved map (Brent needs steps to close in); forward estimates of 0.5 % (unconverged
+    # pinning edges): the fit's sigma puts ~0.5 deg on the angle, and Brent stops at a third
+    # of that instead of resolving the map to the forward tolerance's 0.04 deg
+    def dpar(th):
+        return 6e-3 - 50e-6 * (th - 60.0) - 2e-6 * (th - 60.0) ** 2
+
+    def dper(th):
+        return 2e-3 + 20e-6 * (th - 60.0) + 1e-6 * (th - 60.0) ** 2
+
+    def fit(err):
+        calls = _fake_solve(monkeypatch, dpar, dper, err=err)
+        r = contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                         diameter_parallel=dpar(67.3),
+                                         diameter_perpendicular=dper(67.3))
+        return r, len(set(calls))
+
+    fine, n_fine = fit(1e-4)
+    coarse, n_coarse = fit(5e-3)
+    assert abs(fine.contact_angle - 67.3) <= fine.contact_angle_error < 0.2
+    assert abs(coarse.contact_angle - 67.3) <= coarse.contact_angle_error
+    assert not coarse.converged and n_coarse < n_fine, (n_coarse, n_fine)
 
 
 def test_fake_inconsistent_diameters_give_the_weighted_fit_and_misfit(monkeypatch):
