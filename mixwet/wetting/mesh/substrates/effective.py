@@ -282,6 +282,27 @@ _COARSE_JUMP_DEG = 10.0
 _COARSE_EDGES = 2.0
 
 
+def _inverse_quadratic(lo, f_lo, hi, f_hi, third):
+    """Root of the quadratic b(f) through the bracket [lo, hi] (f_lo > 0 >= f_hi) and the
+    last replaced end ``third`` (b, f): the inverse quadratic step of Brent's method, or
+    None where it leaves the bracket's inner 90 % (the caller's regula falsi steps instead)
+    or two values coincide. The angle across is smooth and convex in b, which the secant
+    of the regula falsi follows from one side only.
+
+    >>> round(_inverse_quadratic(1.0, 1.0, 3.0, -1.0, (4.0, -1.5)), 6)
+    1.6
+    """
+    if third is None:
+        return None
+    (x0, y0), (x1, y1), (x2, y2) = (lo, f_lo), (hi, f_hi), third
+    if y0 == y1 or y0 == y2 or y1 == y2:
+        return None
+    b = (x0 * y1 * y2 / ((y0 - y1) * (y0 - y2)) + x1 * y0 * y2 / ((y1 - y0) * (y1 - y2))
+         + x2 * y0 * y1 / ((y2 - y0) * (y2 - y1)))
+    margin = 0.05 * (hi - lo)
+    return b if lo + margin < b < hi - margin else None
+
+
 def _coarse_close(coarse, pitch) -> bool:
     """True when the last coarse probe (b [m], f [deg]) lies within _COARSE_EDGES pitches of
     the coarse root, by the secant through the last two probes."""
@@ -428,6 +449,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         # triangles) is retried halfway back towards the last solved width, twice; its first
         # try is from the first start only (moving the probe is the cheaper retry)
         f_lo = f_hi
+        third = None    # the last bracket end the walk or the regula falsi replaced (b, f)
         th_inf = rivulet_limit_deg(th_w)
         rivulet = th_inf is not None and lim >= th_inf
         for frac in () if rivulet else (0.7, 0.5, 0.35, 0.25, 0.12):
@@ -442,6 +464,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
                     lo = 0.5 * (lo + hi)
             if f_lo > 0:
                 break
+            third = (hi, f_hi)
             hi, f_hi = lo, f_lo
         deposited = f_lo <= 0
         if deposited:
@@ -462,8 +485,11 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
             th_y = float(scene.contact_angle)
             b_star = cap_radius(float(scene.volume), th_y) * math.sin(math.radians(th_y))
         b_star = b_star if deposited else None
+        t_lo, t_hi = f_lo, f_hi      # the bracket ends' own values (Illinois halves f_lo, f_hi)
         for it in range(0 if deposited else 40):  # noqa: B007  (regula falsi (Illinois) in b)
-            b_new = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+            b_new = _inverse_quadratic(lo, t_lo, hi, t_hi, third)
+            if b_new is None:
+                b_new = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             try:
                 f_new = theta_perp(b_new, 1e-3, rings=16, retry=False)[0] - lim
                 coarse.append((b_new, f_new))
@@ -482,10 +508,12 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
                 b_star = b_new
                 break
             if f_new > 0:
-                lo, f_lo = b_new, f_new
+                third = (lo, t_lo)
+                lo, f_lo, t_lo = b_new, f_new, f_new
                 f_hi *= 0.5
             else:
-                hi, f_hi = b_new, f_new
+                third = (hi, t_hi)
+                hi, f_hi, t_hi = b_new, f_new, f_new
                 f_lo *= 0.5
         if b_star is None:    # the coarse root is only a start: the bracket's secant point
             b_star = hi - f_hi * (hi - lo) / (f_hi - f_lo)
