@@ -81,19 +81,22 @@ def mesh_quality(X: np.ndarray, T: np.ndarray, D: np.ndarray | None = None) -> d
     >>> q["inverted"], round(q["min_quality"], 12), round(q["min_angle_deg"], 9)
     (0, 1.0, 60.0)
     """
-    XT = X[T]
-    e = XT[:, [1, 2, 0]] - XT[:, [2, 0, 1]]          # edges opposite a, b, c: b - c, c - a, a - b
-    L = np.sqrt(np.einsum("mki,mki->mk", e, e))     # la, lb, lc
-    la, lb, lc = L[:, 0], L[:, 1], L[:, 2]
-    n = cross(e[:, 1], e[:, 2])                      # (c - a) x (a - b) = (b - a) x (c - a)
+    T0, T1, T2 = T[:, 0], T[:, 1], T[:, 2]
+    a, b, c = X[T0], X[T1], X[T2]
+    e0, e1, e2 = b - c, c - a, a - b                  # edges opposite a, b, c
+    la = np.sqrt(np.einsum("mi,mi->m", e0, e0))
+    lb = np.sqrt(np.einsum("mi,mi->m", e1, e1))
+    lc = np.sqrt(np.einsum("mi,mi->m", e2, e2))
+    n = cross(e1, e2)                                # (c - a) x (a - b) = (b - a) x (c - a)
     inverted = 0
     if D is not None:
-        inverted = int(np.sum(np.einsum("mk,mk->m", n, D[T].sum(1)) <= 0))
-    # smallest angle: opposite the shortest edge (law of cosines on the sorted lengths)
-    Ls = np.sort(L, 1)
+        inverted = int(np.sum(np.einsum("mk,mk->m", n, D[T0] + D[T1] + D[T2]) <= 0))
     with np.errstate(divide="ignore", invalid="ignore"):
         q = _quality_raw(la, lb, lc, np.sqrt(np.einsum("mk,mk->m", n, n)))
-        cmin = (Ls[:, 1] ** 2 + Ls[:, 2] ** 2 - Ls[:, 0] ** 2) / (2.0 * Ls[:, 1] * Ls[:, 2])
+        # smallest angle: opposite the shortest edge l0, by the law of cosines with
+        # l1^2 + l2^2 = sum of squares - l0^2 and l1 l2 = la lb lc / l0 (no sort)
+        l0 = np.minimum(np.minimum(la, lb), lc)
+        cmin = (la * la + lb * lb + lc * lc - 2.0 * l0 * l0) * l0 / (2.0 * la * lb * lc)
     q = np.where(np.isfinite(q), q, 0.0)
     cmin = np.where(np.isfinite(cmin), cmin, 1.0)
     amin = float(np.degrees(np.arccos(np.clip(cmin, -1.0, 1.0))).min())
