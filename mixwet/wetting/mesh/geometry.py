@@ -56,7 +56,8 @@ def cross(u, v):
 def cross_rows(u, v):
     """u x v over the first axis: coordinate-major (3, ...) arrays, whose components are
     contiguous rows (the Newton kernels' and the edge flips' layout)."""
-    out = np.empty(np.broadcast_shapes(u.shape, v.shape))
+    # np.broadcast_shapes costs ~10 us a call, a third of the whole product on small meshes
+    out = np.empty(u.shape if u.shape == v.shape else np.broadcast_shapes(u.shape, v.shape))
     out[0] = u[1] * v[2] - u[2] * v[1]
     out[1] = u[2] * v[0] - u[0] * v[2]
     out[2] = u[0] * v[1] - u[1] * v[0]
