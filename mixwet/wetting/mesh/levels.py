@@ -338,6 +338,10 @@ def _coarser_level(problem: MeshProblem, sols: dict, n1: int, spoke: tuple,
     if (problem.resolution_law != "striped" or not spoke or not extrapolate
             or n0 < _FOUR_LEVEL_MIN or problem.feature_length is None):
         return None
+    # not solved where the n1/2 level's line spacing, scaled to n0 rings, is clearly too
+    # coarse (the default smoothing below about 48 rings): the check below would refuse it
+    if _line_spacing(sols[n1 // 2]) * (n1 // 2) / n0 > 1.25 * problem.feature_length:
+        return None
     if n0 not in sols:
         sols[n0] = solve_level(problem, n0)
     lv = sols[n0]

@@ -77,16 +77,20 @@ class HalfMesh:
         return len(self.vertices)
 
 
+def _ring_places(ring_start: np.ndarray):
+    """(vertices per ring, ring of every vertex, its place j in its ring)."""
+    counts = np.diff(ring_start)
+    ring = np.repeat(np.arange(len(counts)), counts)
+    return counts, ring, np.arange(ring_start[-1]) - ring_start[ring]
+
+
 def _mirror_index(ring_start: np.ndarray) -> np.ndarray | None:
     """Index of the mirror image (phi -> -phi) of every ring vertex, or None if a ring has
     an odd count (no vertex at phi = pi)."""
-    counts = np.diff(ring_start)
+    counts, ring, j = _ring_places(ring_start)
     if np.any(counts[1:] % 2):
         return None
-    ring = np.repeat(np.arange(len(counts)), counts)
-    j = np.arange(ring_start[-1]) - ring_start[ring]
-    m = counts[ring]
-    return ring_start[ring] + np.where(j == 0, 0, m - j)
+    return ring_start[ring] + np.where(j == 0, 0, counts[ring] - j)
 
 
 def _rows(T: np.ndarray) -> np.ndarray:
@@ -124,9 +128,7 @@ def half_mesh(m: RingMesh, atol: float = 1e-12) -> HalfMesh | None:
     if (np.abs(X[mi] - X * flip).max() > scale or np.abs(D[mi] - D * flip).max() > atol
             or not np.array_equal(_rows(mi[T]), _rows(T))):
         return None
-    counts = np.diff(m.ring_start)
-    ring = np.repeat(np.arange(len(counts)), counts)
-    j = np.arange(len(X)) - m.ring_start[ring]
+    counts, ring, j = _ring_places(m.ring_start)
     side = np.sign(counts[ring] - 2 * j) * (j > 0)     # +1 upper, 0 on the plane, -1 lower
     st = side[T]
     upper = ~np.any(st < 0, 1)
