@@ -373,6 +373,7 @@ def _pct(x) -> str:
 def ideal_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideInputs:
     """The seed's ideal case: mole-fraction lines between the pure liquids (module doc)."""
     glv_end, gsl_end, lv_src, sl_src = [], [], [], []
+    th_end = [None, None]      # the angle an end's gamma_sl came from, if any [deg]
     for j, name in enumerate(ctx.names):
         m = mv.ends[j]
         if np.isfinite(m["sigma"]):
@@ -385,6 +386,7 @@ def ideal_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideInputs
             gsl, s_sl = m["gamma_sl"], "measured"
         elif np.isfinite(m["contact_angle"]):
             gsl, s_sl = float(_young(m["contact_angle"], gsv, glv)), "Young: measured angle"
+            th_end[j] = float(m["contact_angle"])
         elif _has_footprint(ctx, m):
             task = _fp_task(ctx, mv.end_volume[j], glv, m, ctx.density_pure[j], gsv, mv.ends_u[j])
             th, gsl, fail, gains, _ = _footprint_value(fp, task, f"pure {name}")
@@ -393,8 +395,10 @@ def ideal_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideInputs
                                  {q: m[q] for q in ctx.footprint_quantities},
                                  "a footprint the inverse can solve (the pure liquids are the "
                                  "ideal line's ends)", str(fail))
+            th_end[j] = float(th)
             if mv.ends_dD[j]:
-                gsl = float(_young(_moved(th, gains, mv.ends_dD[j]), gsv, glv))
+                th_end[j] = float(_moved(th, gains, mv.ends_dD[j]))
+                gsl = float(_young(th_end[j], gsv, glv))
             s_sl = _fp_source(ctx).replace("footprint: measured diameter", "footprint")
         else:
             gsl = float(_eos_gamma_sl(ctx, gsv, glv, xm))
@@ -417,6 +421,13 @@ def ideal_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideInputs
         gsl = _eos_gamma_sl(dataclasses.replace(ctx, eos=ctx.ideal_eos), ctx.gamma_sv, glv, x)
         src_sl = f"eos: {ctx.ideal_eos}"
     th, spr = angles(ctx.gamma_sv, gsl, glv, ctx.n)
+    if ctx.ideal_model == "ideal" and ctx.ideal_eos == "ideal":
+        # at a pure end both lines take the end's own tensions: its angle as measured or
+        # inferred, not that angle's round trip through gamma_sl (which moves it by an ulp
+        # and makes the ideal drop there another solve than the inverse's)
+        for j, xm in enumerate((1.0, 0.0)):
+            if th_end[j] is not None and math.isfinite(th_end[j]):
+                th = np.where(x == xm, th_end[j], th)
     n = ctx.n
     return SideInputs(glv, np.full(n, src_lv, dtype=object), gsl, np.full(n, src_sl, dtype=object),
                       th, spr, [None] * n, end_routes=tuple(sl_src))
@@ -463,6 +474,11 @@ def simulated_inputs(ctx: Context, mv: MeasuredValues, fp: Footprints) -> SideIn
         if fail[i] is not None and (has_th[i] or has_g[i]):
             fail[i] = None
     th, spr = angles(ctx.gamma_sv, gsl, glv, n)
+    # where gamma_sl came from an angle (measured, or a footprint's), the drop takes that
+    # angle itself, not its round trip through gamma_sl (an ulp off: then the drop a
+    # footprint inverse solved at its answer is solved again)
+    by_fp = use_fp & ~has_th & ~has_g & np.isfinite(th_fp)
+    th = np.where(by_fp, th_fp, np.where(has_th & ~has_g, th_m, th))
     return SideInputs(glv, src_lv.astype(object), gsl, src_sl.astype(object), th, spr, fail,
                       footprint_angle=th_fp, footprint_gamma_sl=gsl_fp, footprint_dtheta=dth_fp,
                       footprint_gain=gains, footprint_result=results)

@@ -221,6 +221,21 @@ def test_measured_contact_angles_and_gamma_sl():
     np.testing.assert_array_equal(t["gamma_sl_sim_N_per_m"], [0.02, 0.01, 0.005])
 
 
+def test_a_measured_angle_is_the_drops_angle_to_the_bit():
+    """Where gamma_sl comes from a measured angle, the simulated drop (and at a pure end the
+    ideal one) takes that angle itself, not its round trip through gamma_sl, which moves it
+    by an ulp for some angles (then a grooved footprint inverse's drop at its answer would be
+    solved again instead of reused). SYNTHETIC angles (test only), 21 compositions."""
+    x = np.linspace(0.0, 1.0, 21)
+    th = np.linspace(71.3, 40.7, 21) + 1e-3 * np.sin(np.arange(21))
+    meas = pd.DataFrame({"x1": x, "basis": "mole", "T_K": 298.15, "contact_angle_deg": th,
+                         "source": "SYNTHETIC", "system": "methanol-water"})
+    t = deviations("methanol-water", None, 298.15, measured=meas, gravity=0.0)
+    np.testing.assert_array_equal(t["contact_angle_sim_deg"], th)
+    ideal = t["contact_angle_ideal_deg"].to_numpy()
+    assert ideal[0] == th[0] and ideal[-1] == th[-1]
+
+
 def test_sigma_uncertainty_enables_the_k_sigma_test():
     from mixwet.io.measured import load_measured
 
