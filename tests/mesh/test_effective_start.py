@@ -120,3 +120,74 @@ def test_newton_stops_at_the_tol_gradient_without_moving_the_answer():
     for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
               "contact_angle_perpendicular"):
         assert getattr(fast, k) == pytest.approx(getattr(full, k), rel=1e-3 * TOL)
+
+
+def _seed_drop():
+    """The methanol + ethanol seed drop of benchmarks/grooved_deviations_timing.py (9 uL,
+    50 %, theta_Y 64.6 deg; gamma_lv and density from the property layer) and its Wenzel
+    cap's base radius a_W [m]."""
+    import math
+
+    from mixwet.properties.wetting_inputs import wetting_inputs
+    from mixwet.wetting.mesh.build import cap_radius
+
+    w = wetting_inputs("methanol-ethanol", [0.5], 298.15, "grooved-polycarbonate")
+    sc = Scene(volume=9e-9, surface_tension=float(w["surface_tension"][0]), contact_angle=64.6,
+               density=float(w["density"][0]), gravity=9.80665, substrate=SUB)
+    th_w = math.degrees(math.acos(SUB.roughness * math.cos(math.radians(64.6))))
+    return sc, cap_radius(9e-9, th_w) * math.sin(math.radians(th_w))
+
+
+def test_a_band_started_from_a_nearby_band_solves_the_same_drop_in_fewer_steps():
+    """A band's unseeded coarsest level started from a solved band one groove edge away (the
+    edge search's neighbours) or from a coarser ring count (a coarse probe's level,
+    interpolated): the same minimum to well within the Newton tolerance, in fewer Newton
+    steps than from the stretched start cap. Scene: :func:`_seed_drop`, band half-width
+    0.45 a_W (its Gibbs edge is at 0.4509 a_W)."""
+    sc, a_w = _seed_drop()
+    b0 = 0.45 * a_w
+    b1 = b0 + SUB.pitch          # the next groove edge
+    opts = dict(extrapolate=True, gtol=1e-6)
+
+    bank = []
+    probe = effective._solve_band(sc, 1e-3, b0, a_w, rings=16, bank=bank, **opts)
+    assert probe.extra["levels"] == [8, 16, 32] and [set(lv) for _, lv in bank] == [{8, 16, 32}]
+    first = effective._solve_band(sc, 1e-3, b0, a_w, rings=13, bank=list(bank), **opts)
+    cold0 = effective._solve_band(sc, 1e-3, b0, a_w, rings=13, **opts)
+    cold = effective._solve_band(sc, 1e-3, b1, a_w, rings=13, **opts)
+    near = effective._solve_band(sc, 1e-3, b1, a_w, rings=13,
+                                 bank=[(b0, _levels(sc, b0, a_w, 13, opts))], **opts)
+    # the coarsest level (6 rings) starts from the other band: fewer steps (the finer ones
+    # are seeded from their own coarser levels either way)
+    assert near.extra["newton_iterations"][0] < cold.extra["newton_iterations"][0]
+    assert first.extra["newton_iterations"][0] < cold0.extra["newton_iterations"][0]
+    for a, b in ((near, cold), (first, cold0)):
+        for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height",
+                  "contact_angle_perpendicular"):
+            # the same minimum: Newton stops at a relative gradient of 1e-6 (gtol)
+            assert getattr(a, k) == pytest.approx(getattr(b, k), rel=1e-6)
+
+
+def _levels(sc, b, a_w, rings, opts):
+    """{rings: level} of a band solve (the bank entry the driver keeps)."""
+    bank = []
+    effective._solve_band(sc, 1e-3, b, a_w, rings=rings, bank=bank, **opts)
+    return bank[0][1]
+
+
+def test_a_band_solve_to_tol_started_finer_is_the_refined_solve_to_the_bit():
+    """``first`` (the pilot band's ring count) skips the floor's level set where the
+    refinement from it lands on that ring count: the same levels (seeded from the same
+    coarser levels of the same family), so the same numbers to the last bit. Scene:
+    :func:`_seed_drop` at its Gibbs edge, 0.4509 a_W, tol 1e-3 (refines 10/20/40 ->
+    13/26/52 rings)."""
+    sc, a_w = _seed_drop()
+    opts = dict(extrapolate=True, gtol=1e-6)
+    ref = effective._solve_band(sc, 1e-3, 0.4509 * a_w, a_w, **opts)
+    n1 = ref.extra["levels"][1]
+    assert n1 > 20          # refined past the floor's level set (10/20/40 rings)
+    hinted = effective._solve_band(sc, 1e-3, 0.4509 * a_w, a_w, first=n1, **opts)
+    assert hinted.extra["levels"] == ref.extra["levels"]
+    for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
+              "contact_angle_perpendicular", "error_estimate"):
+        assert getattr(hinted, k) == getattr(ref, k)

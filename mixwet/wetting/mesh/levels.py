@@ -95,7 +95,7 @@ def _interp_rings(uv_c, s_c, uv_f):
 
 
 def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | None = None,
-                force: bool = False) -> MeshLevel:
+                force: bool = False, near: MeshLevel | None = None) -> MeshLevel:
     """Solve ``problem`` (started: :meth:`.problem.MeshProblem.started`) on ``n`` rings.
 
     Newton on the KKT system of E at V = 1 (:func:`.newton.minimise`), then the quality
@@ -106,7 +106,10 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
     interpolant; two give the h^2-law prediction (5 s1 - s0) / 4 of the next level
     (s = s_inf + C h^2 with h halving each level). On topography ``coarse`` (the next
     coarser level) replaces them: the mesh is laid on its solved surface
-    (:func:`.topography.remesh_on`).
+    (:func:`.topography.remesh_on`). ``near``, a solved level of another, nearby problem
+    (e.g. a neighbouring band of the effective groove model), starts Newton where no seeds
+    are given: its positions (interpolated onto this mesh where its ring count differs),
+    projected on this mesh's move directions.
 
     Raises
     ------
@@ -129,6 +132,10 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
     elif surface is not None:
         X0 = laid_on(m, surface)
     s0 = _seed(seeds, m)
+    if s0 is None and surface is None and near is not None:
+        Xn = near.X if near.rings == n else np.stack(
+            [_interp_rings(near.uv, near.X[:, c], m.uv) for c in range(3)], axis=1)
+        s0 = np.einsum("ij,ij->i", Xn - X0, D0) / np.einsum("ij,ij->i", D0, D0)
     state = {"rings": n, "vertices": len(m.X), **problem.state}
     half = None
     if problem.mirror and surface is None and not problem.y0 and not force:
@@ -369,7 +376,7 @@ class Extrapolation:
 
 
 def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = False,
-                 extrapolate: bool = True, known: dict | None = None
+                 extrapolate: bool = True, known: dict | None = None, near=None
                  ) -> tuple[list[MeshLevel], Extrapolation]:
     """Levels n1/2, n1, 2 n1 of a started ``problem`` (n1/2, n1 without extrapolation),
     refined (:func:`.richardson.next_rings`) until the error estimate meets ``tol`` [-]
@@ -377,7 +384,9 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
 
     ``known`` (ring count -> :class:`MeshLevel`): levels of this started problem solved
     before from the same n1 (so on the same seeds: the same levels); the levels solved here
-    are added to it.
+    are added to it. ``near`` (ring count -> level of a nearby problem, or a callable of the
+    ring count returning one or None) starts the levels that have no coarser seed
+    (:func:`solve_level`).
 
     Returns the levels, coarsest first, and their extrapolation.
 
@@ -405,7 +414,10 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
                 if on_surface:   # the next coarser solved level
                     coarse = max((sols[k] for k in sols if k < n), key=lambda lv: lv.rings,
                                  default=None)
-                sols[n] = solve_level(problem, n, prev, coarse=coarse)
+                nb = None
+                if near is not None and not prev:
+                    nb = near(n) if callable(near) else near.get(n)
+                sols[n] = solve_level(problem, n, prev, coarse=coarse, near=nb)
         if not on_surface:
             _one_family(sols, ns, problem)
         lv = [sols[n] for n in ns]
@@ -512,7 +524,8 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
 
 def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None = None,
                   extrapolate: bool = True, n1: int | None = None,
-                  known: dict | None = None, other_start: bool = True) -> DropResult:
+                  known: dict | None = None, other_start: bool = True,
+                  near=None) -> DropResult:
     """Solve a substrate model's problem to ``tol`` [-] and return its DropResult
     (``tol`` None, with ``rings``: no tolerance asked, the result counts as converged).
 
@@ -523,7 +536,8 @@ def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None 
     own resolution floor) while still refining to ``tol``. ``known`` (start kind -> ring
     count -> level, filled as levels are solved): a caller that solves the problem again
     from the same first ring count, refining further, passes the same dict, and the levels
-    solved already are taken as they are (:func:`solve_levels`).
+    solved already are taken as they are (:func:`solve_levels`). ``near``: levels of a
+    nearby problem that start the unseeded levels (:func:`solve_levels`).
 
     Examples
     --------
@@ -547,7 +561,8 @@ def solve_problem(problem: MeshProblem, tol: float | None, *, rings: int | None 
         try:
             levels, ex = solve_levels(started, loop_tol, n1, fixed=rings is not None,
                                       extrapolate=extrapolate,
-                                      known=None if known is None else known.setdefault(k, {}))
+                                      known=None if known is None else known.setdefault(k, {}),
+                                      near=near)
         except ConvergenceError:
             if i == len(kinds) - 1:
                 raise

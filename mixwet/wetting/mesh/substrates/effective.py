@@ -223,12 +223,15 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
 
 
 def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60,
-                retry=True):
+                retry=True, first=None, bank=None):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
     from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`) when it
     is narrow; if one start fails, stretches 8 % lower and higher and then the round start
     are tried before the ConvergenceError is passed on. ``retry=False``: the first start
-    only (the coarse probes, which move a probe that fails instead)."""
+    only (the coarse probes, which move a probe that fails instead). ``first``: the middle
+    ring count of the first try of a solve to tol (:func:`_solve_band_to_tol`). ``bank``
+    (a list of (b, {rings: level}) of the bands solved before): the unseeded levels start
+    from the nearest one's (:func:`_near_levels`), and this band's levels are added."""
     a = start_stretch_for_band(b, a_w)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
@@ -236,23 +239,57 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
     if not retry:
         starts = starts[:1]
+    near = None if bank is None else _near_levels(bank, b)
     for i, st in enumerate(starts):
+        known = {}
         try:
             pb = band_problem(scene, b, st, gtol=gtol, maxiter=maxiter)
             if rings is not None:
-                return solve_problem(pb, tol, rings=rings, extrapolate=extrapolate,
-                                     other_start=retry)
-            return _solve_band_to_tol(pb, tol, extrapolate)
+                r = solve_problem(pb, tol, rings=rings, extrapolate=extrapolate,
+                                  other_start=retry, known=known, near=near)
+            else:
+                r = _solve_band_to_tol(pb, tol, extrapolate, first, near, known)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
+            continue
+        if bank is not None:
+            bank.append((b, {n: lv for by_kind in known.values() for n, lv in by_kind.items()}))
+        return r
 
 
-def _solve_band_to_tol(pb, tol, extrapolate):
+# a solved band starts another's levels if their half-widths differ by at most this
+# (relative): the edge search's neighbouring edges differ by a pitch in ~600, the coarse
+# walk's probes by 30 %, from which the stretched cap is the better start
+_NEAR_BAND = 0.05
+
+
+def _near_levels(bank, b):
+    """Ring count n -> the start of a band solve's unseeded n-ring level
+    (:func:`..levels.solve_levels`): of the bands in ``bank`` within ``_NEAR_BAND`` of the
+    half-width ``b`` [m], the nearest one's n-ring level, else the nearest band's finest
+    level; None if no band is that near."""
+    close = [(abs(bb - b), lv) for bb, lv in bank if lv and abs(bb - b) <= _NEAR_BAND * b]
+
+    def near(n):
+        same = [(d, lv[n]) for d, lv in close if n in lv]
+        if same:
+            return min(same, key=lambda c: c[0])[1]
+        if not close:
+            return None
+        lv = min(close, key=lambda c: c[0])[1]
+        return lv[max(lv)]
+    return near
+
+
+def _solve_band_to_tol(pb, tol, extrapolate, first=None, near=None, known=None):
     """A band solve refined to ``tol`` [-] by the level loop only when one doubling of the
     rings under the h^2 law (the error / 4, the law :func:`..richardson.next_rings` plans
     with) can reach it from the first level set; else the first level set, whose estimate
-    above ``tol`` makes the model's answer unconverged.
+    above ``tol`` makes the model's answer unconverged. The first level set has the middle
+    ring count ``first`` where that is finer than the 20-ring floor's (the edge search
+    passes the one its previous band solve met tol at: its neighbouring bands need about
+    the same).
 
     Narrow bands near the rivulet regime miss tol by far (the 9 uL drop on
     grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2: estimates 0.21 on
@@ -260,13 +297,17 @@ def _solve_band_to_tol(pb, tol, extrapolate):
     per level, once per start and edge retry. The grooved main job's band (54.76 deg)
     refines from 0.035 to 0.0055 in one doubling."""
     n1 = first_rings(tol, None, extrapolate)
-    known = {}
-    r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate, known=known)
+    planned = first_rings(tol, None, extrapolate, pb)
+    if first is not None and first > n1:
+        n1 = planned = int(first)
+    known = {} if known is None else known
+    r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate, known=known, near=near)
     if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
         return r
     # the refining solve takes the levels solved already where it starts from the same n1
-    same = first_rings(tol, None, extrapolate, pb) == n1
-    return solve_problem(pb, tol, extrapolate=extrapolate, known=known if same else None)
+    if planned != n1:
+        known.clear()
+    return solve_problem(pb, tol, extrapolate=extrapolate, n1=planned, known=known, near=near)
 
 
 # a coarse probe's two levels (n, 2n rings) extrapolate linearly only within this many
@@ -408,14 +449,20 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
 
     a_w = cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w))
 
-    def theta_perp(b, t, rings=None, retry=True):
+    # (b, {rings: level}) of the coarse probes and of the pilot band (below): the starts of
+    # the bands near them. Solves at the requested resolution do not add to it, so that an
+    # edge's solve does not depend on which edges the search solved before it
+    bank = []
+
+    def theta_perp(b, t, rings=None, retry=True, first=None, keep=True):
+        bk = bank if keep else list(bank)
         # coarse probes: levels n and 2n without extrapolation (the angle 2 raw_2n - raw_n,
         # linear in h), not n/2, n, 2n: the n/2 = 4-ring level of a rivulet is outside
         # the asymptotic range (measured at b = 0.35 a_W: 38.5 deg against 121.8 and 123.1
         # on 8 and 16 rings, and 127.5 deg for a start angle changed by 1e-3 deg; Newton
         # also fails on it first), and the three-level fit passed that noise on
         if not rings:
-            r = _solve_band(scene, t, b, a_w, **options)
+            r = _solve_band(scene, t, b, a_w, **options, first=first, bank=bk)
             return r.contact_angle_perpendicular, r
         # a narrow rivulet's n-ring level can be outside that range too (the regime-edge
         # scene: 8 rings 23 or 192 deg against 135 on 16, by round-off): levels that differ
@@ -423,7 +470,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         # still do, the finest level's raw angle is the probe's
         for n in (rings, 2 * rings):
             r = _solve_band(scene, t, b, a_w, **dict(options, rings=n, extrapolate=False),
-                            retry=retry)
+                            bank=bk, retry=retry)
             raw = r.extra["raw"]["contact_angle_perpendicular"]
             if abs(raw[-1] - raw[-2]) <= _COARSE_JUMP_DEG:
                 return r.contact_angle_perpendicular, r
@@ -525,15 +572,35 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
 
     edges = {}     # every solved edge j -> (theta_perp, result) at the current resolution
     level_set = None   # None: the band solves to tol; else their fixed middle ring count
+    met = None     # middle ring count at which the pilot band met tol (None: it did not)
+    pilot_failed = {}
 
     def at_edge(j):
         b_j = j * sub.pitch + off
         if level_set is None:
-            edges[j] = theta_perp(b_j, tol)
+            if j in pilot_failed:
+                raise pilot_failed[j]
+            if j not in edges:
+                edges[j] = theta_perp(b_j, tol, first=met, keep=False)
         else:
-            r_j = _solve_band(scene, tol, b_j, a_w, **dict(options, rings=level_set))
+            r_j = _solve_band(scene, tol, b_j, a_w, **dict(options, rings=level_set),
+                              bank=list(bank))
             edges[j] = (r_j.contact_angle_perpendicular, r_j)
         return edges[j]
+
+    def pilot(j):
+        # the band at the coarse root's edge first: the edges near it need about the
+        # resolution it meets tol at, so they start there, not at the floor (whose level set
+        # they would solve and drop); a function of the scene alone, as the coarse probes,
+        # so every edge's solve is the same whichever edges are solved and in which order
+        nonlocal met
+        try:
+            edges[j] = theta_perp(j * sub.pitch + off, tol)
+        except ConvergenceError as e:
+            pilot_failed[j] = e     # the search meets it there and moves off the edge
+            return
+        if float(edges[j][1].error_estimate) <= tol:
+            met = int(edges[j][1].extra["levels"][1])
 
     if f_hi <= 0 and not deposited:
         j0 = round((edge_positions(sub, b_star) - off) / sub.pitch)
@@ -548,6 +615,8 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         # start: the coarse root's edge, moved as the neighbour's answer moved from its own
         # coarse root (the coarse levels put the root 4-10 edges off, alike for neighbours)
         j_first = j0 if start is None else start.moved(j0, COARSE_STAGE, 0, j_min, j_max)
+        if rings is None:
+            pilot(j0)
         j, r, search = _edge_search(at_edge, lim, j_first, j_min, j_max, scene, falling,
                                     noise=_angle_error)
         refinement = "edge search: " + search
