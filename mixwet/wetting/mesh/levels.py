@@ -66,8 +66,9 @@ def first_rings(tol: float, rings: int | None, extrapolate: bool,
 
 
 def _interp_rings(uv_c, s_c, uv_f):
-    """Interpolate move amplitudes from a coarse ring mesh to the parametric points uv_f:
-    periodic-linear in phi along each coarse ring, linear in the ring coordinate between.
+    """Interpolate move amplitudes (or any per-vertex field, (N,) or (N, k)) from a coarse
+    ring mesh to the parametric points uv_f: periodic-linear in phi along each coarse ring,
+    linear in the ring coordinate between.
 
     All rings go through one ``np.interp``: ring i's angles, sorted and padded by one
     period on each side, sit at i * 8 pi + phi on a common increasing axis."""
@@ -89,6 +90,9 @@ def _interp_rings(uv_c, s_c, uv_f):
     xs, ys = xs[order], ys[order]
     k = np.clip(np.searchsorted(rings, u_f) - 1, 0, len(rings) - 2)
     t = (u_f - rings[k]) / (rings[k + 1] - rings[k])
+    if ys.ndim == 2:    # one field per column, on the same sorted axis
+        return np.stack([(1 - t) * np.interp(k * step + ph_f, xs, y)
+                         + t * np.interp((k + 1) * step + ph_f, xs, y) for y in ys.T], axis=1)
     lo = np.interp(k * step + ph_f, xs, ys)
     hi = np.interp((k + 1) * step + ph_f, xs, ys)
     return (1 - t) * lo + t * hi
@@ -133,8 +137,7 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         X0 = laid_on(m, surface)
     s0 = _seed(seeds, m)
     if s0 is None and surface is None and near is not None:
-        Xn = near.X if near.rings == n else np.stack(
-            [_interp_rings(near.uv, near.X[:, c], m.uv) for c in range(3)], axis=1)
+        Xn = near.X if near.rings == n else _interp_rings(near.uv, near.X, m.uv)
         s0 = np.einsum("ij,ij->i", Xn - X0, D0) / np.einsum("ij,ij->i", D0, D0)
     state = {"rings": n, "vertices": len(m.X), **problem.state}
     half = None

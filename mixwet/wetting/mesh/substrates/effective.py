@@ -288,8 +288,8 @@ def _solve_band_to_tol(pb, tol, extrapolate, first=None, near=None, known=None):
     with) can reach it from the first level set; else the first level set, whose estimate
     above ``tol`` makes the model's answer unconverged. The first level set has the middle
     ring count ``first`` where that is finer than the 20-ring floor's (the edge search
-    passes the one its previous band solve met tol at: its neighbouring bands need about
-    the same).
+    passes the one its pilot band, at the coarse root's edge, met tol at: the bands near it
+    need about the same).
 
     Narrow bands near the rivulet regime miss tol by far (the 9 uL drop on
     grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2: estimates 0.21 on
