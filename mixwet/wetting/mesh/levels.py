@@ -23,7 +23,7 @@ from .build import build_from_profile
 from .graded import build_graded, grading_eps
 from .maintenance import Q_MIN, maintain_quality
 from .measure import footprint_and_angles, mesh_quality
-from .mirror import half_mesh
+from .mirror import half_mesh, sector_mesh
 from .newton import DropProblem, minimise
 from .problem import MeshLevel, MeshProblem
 from .richardson import (
@@ -147,6 +147,14 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         lv, s0 = _solve_half(problem, m, half, n, s0, state)
         if lv is not None:
             return lv
+    sector = None
+    if (problem.sextant and surface is None and wall.uniform is not None and not problem.y0
+            and not force and problem.stretch == 1.0 and problem.line_factor == 1.0):
+        sector = sector_mesh(m)
+    if sector is not None:
+        lv, s0 = _solve_sector(problem, m, sector, n, s0, state)
+        if lv is not None:
+            return lv
     prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface)
     maxiter, gtol = problem.maxiter, problem.gtol
     if surface is not None:
@@ -221,6 +229,24 @@ def _solve_half(problem, m, half, n, s0, state):
     parts = {k: (2.0 * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
              for k, v in prob.parts(s).items()}
     return _level(problem, m, n, X, s[half.of_full], parts, p, info, q, maint), None
+
+
+def _solve_sector(problem, m, sector, n, s0, state):
+    """The level solved on one sextant of its round mesh (:func:`.mirror.sector_mesh`): as
+    :func:`_solve_half`, at a sixth of the volume and of every energy term."""
+    prob = DropProblem(sector.X, sector.D, sector.T, sector.line, problem.bond, problem.wall,
+                       1.0 / 6.0, tie=sector.tie)
+    s, p, info = minimise(prob, None if s0 is None else s0[sector.vertices], gtol=problem.gtol,
+                          maxiter=problem.maxiter, state=state, early_chord=problem.early_chord)
+    X = sector.full_positions(s)
+    q = mesh_quality(X, m.T, m.D)
+    if q["inverted"] or q["min_quality"] < Q_MIN:
+        return None, s[sector.of_full]
+    maint = maintain_quality(prob, m, s, p, info, before=q).report   # nothing to maintain
+    info = dict(info, sextant=True)
+    parts = {k: (6.0 * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
+             for k, v in prob.parts(s).items()}
+    return _level(problem, m, n, X, s[sector.of_full], parts, p, info, q, maint), None
 
 
 def _one_family(sols, ns, problem):
@@ -486,6 +512,7 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
         "factorisations": [s.newton.get("factorisations", 0) for s in levels],
         "residual_history": [s.newton["history"] for s in levels],
         "half_mesh": [bool(s.newton.get("half", False)) for s in levels],
+        "sextant_mesh": [bool(s.newton.get("sextant", False)) for s in levels],
         "quality": fin.quality,
         "mesh_maintenance": [s.maintenance for s in levels],
         "contact_line": fin.X[fin.line] * L,

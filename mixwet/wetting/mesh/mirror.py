@@ -1,4 +1,5 @@
-"""Half meshes of drops that are mirror symmetric about the plane y = 0.
+"""Reduced meshes of symmetric drops: the half of a mirror-symmetric one, the sextant of a
+round one.
 
 A drop whose wall is even in y (the effective groove model's band |y| <= b) and whose start
 mesh is mirror symmetric has a symmetric discrete minimum: Newton from a symmetric start
@@ -15,17 +16,26 @@ alike, a rotation pattern); the stretched, equiangulated starts of narrow bands 
 every ring count and stretch tried (8-80 rings, 1.2-2.0), some with edge flips across the
 plane (their triangles across are halved at a foot tied to its vertex, see
 :func:`half_mesh`). :func:`half_mesh` checks and returns None where there is no half.
+
+The rotation pattern is the sextant's (:func:`sector_mesh`): on a homogeneous flat wall a
+round mesh whose rings all have 6 k vertices is invariant under turns of 60 deg about the
+axis, and so is its discrete minimum. One triangle of every orbit of six carries a sixth of
+the area, the volume and int z dV (each triangle's terms are invariant under turns about
+the z axis), one contact-line edge of every orbit a sixth of the footprint (its shoelace
+term is; the wall's line integral is taken over the chain closed through the axis, whose
+two radii add nothing to the shoelace sum), at a sixth of the unknowns.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from .build import RingMesh
 
-__all__ = ["HalfMesh", "half_mesh"]
+__all__ = ["HalfMesh", "half_mesh", "SectorMesh", "sector_mesh"]
 
 
 @dataclass(frozen=True)
@@ -171,3 +181,136 @@ def half_mesh(m: RingMesh, atol: float = 1e-12) -> HalfMesh | None:
     of_full = np.where(keep, index, index[mi])
     return HalfMesh(X=Xh, D=Dh, T=Th, line=line, vertices=vertices, of_full=of_full,
                     side=np.where(keep, 1.0, -1.0), tie=tie)
+
+
+@dataclass(frozen=True)
+class SectorMesh:
+    """One sextant of a round :class:`.build.RingMesh` that is invariant under turns of
+    60 deg about the z axis (:func:`sector_mesh`).
+
+    Attributes
+    ----------
+    X, D : ndarray (Ns + feet + 1, 3)
+        Positions and move directions: the sextant's vertices (one of each orbit, the apex
+        first), then the feet (the vertices of other sextants its triangles and contact
+        line reach, each moving with the vertex of its orbit), then the axis point (0, 0, 0)
+        that closes the contact line (D = 0: it never moves).
+    T : ndarray (Ms, 3)
+        One triangle of every orbit (indices into X).
+    line : ndarray
+        The contact-line chain from the sextant's first line vertex to the image of that
+        vertex, then the axis point.
+    vertices : ndarray (Ns,)
+        Whole-mesh index of each unknown's vertex.
+    of_full : ndarray (N,)
+        The unknown of every whole-mesh vertex (that of its orbit).
+    tie : ndarray (Ns + feet + 1,)
+        The unknown of every vertex of X (:class:`.newton.DropProblem`).
+    X_full, D_full : ndarray (N, 3)
+        The whole mesh's positions and move directions, for :meth:`full_positions`.
+    """
+
+    X: np.ndarray
+    D: np.ndarray
+    T: np.ndarray
+    line: np.ndarray
+    vertices: np.ndarray
+    of_full: np.ndarray
+    tie: np.ndarray
+    X_full: np.ndarray
+    D_full: np.ndarray
+
+    def full_positions(self, s: np.ndarray) -> np.ndarray:
+        """Whole-mesh positions (N, 3) at the sextant's unknowns ``s``."""
+        return self.X_full + s[self.of_full][:, None] * self.D_full
+
+    @property
+    def unknowns(self) -> int:
+        return len(self.vertices)
+
+
+@functools.lru_cache(maxsize=64)
+def _sector_topology(counts: tuple, T_bytes: bytes):
+    """(vertices, of_full, triangles in X's indices, line in X's indices, feet, rotation
+    map) of the sextant of the ring mesh with vertex counts ``counts`` and triangles
+    ``T_bytes`` (int64 rows), or None if the triangles are not invariant under the turn."""
+    counts = np.asarray(counts)
+    start = np.concatenate([[0], np.cumsum(counts)])
+    N = int(start[-1])
+    T = np.frombuffer(T_bytes, np.int64).reshape(-1, 3)
+    ring = np.repeat(np.arange(len(counts)), counts)
+    j = np.arange(N) - start[ring]
+    k6 = np.maximum(counts[ring] // 6, 1)            # the apex is its own orbit
+    rot = start[ring] + (j + counts[ring] // 6) % counts[ring]        # phi -> phi + 60 deg
+    rows = _rows(T)
+    if not np.array_equal(_rows(rot[T]), rows):
+        return None
+    own = (ring == 0) | (j < counts[ring] // 6)
+    vertices = np.nonzero(own)[0]
+    index = np.full(N, -1)
+    index[vertices] = np.arange(len(vertices))
+    of_full = index[start[ring] + j % k6]
+    # the image of every triangle under the turn, by its sorted vertex triple as one int64
+    # (N^3 < 2^63 up to 2 million vertices; the 256-ring cap has about 200,000)
+    base = np.array([N * N, N, 1], np.int64)
+    k0 = (np.sort(T, 1) * base).sum(1)
+    order = np.argsort(k0)
+    img = order[np.searchsorted(k0[order], (np.sort(rot[T], 1) * base).sum(1))]
+    # orbits of six: members t, img[t], ...; keep the member with most corners in the sextant
+    members = [np.arange(len(T))]
+    for _ in range(5):
+        members.append(img[members[-1]])
+    members = np.stack(members)                      # (6, M)
+    orbit = members.min(0)
+    score = own[T[members]].sum(2) * 8 - np.arange(6)[:, None]       # ties: fewest turns
+    pick = members[np.argmax(score, 0), np.arange(len(T))]
+    Ts = T[np.unique(pick[orbit == np.arange(len(T))])]
+    n = len(counts) - 1
+    chain = start[n] + np.arange(counts[n] // 6 + 1) % counts[n]
+    outside = np.unique(np.concatenate([Ts[~own[Ts]], chain[~own[chain]]]))
+    slot = index.copy()
+    slot[outside] = len(vertices) + np.arange(len(outside))
+    axis_point = len(vertices) + len(outside)
+    line = np.concatenate([slot[chain], [axis_point]])
+    out = (vertices, of_full, slot[Ts], line, outside, rot)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+def sector_mesh(m: RingMesh, atol: float = 1e-12) -> SectorMesh | None:
+    """The sextant of the round ring mesh ``m``, or None if ``m`` is not invariant under a
+    turn of 60 deg about the z axis: every ring of 6 k vertices (above about 90 deg the
+    shrinking rings near the line are not), positions and move directions turned onto
+    their images to ``atol`` of the drop's size, the triangles onto triangles.
+
+    Examples
+    --------
+    >>> from mixwet.wetting.mesh.build import build_from_profile, cap_profile
+    >>> r, z, _ = cap_profile(60.0)
+    >>> q = sector_mesh(build_from_profile(r, z, 8))
+    >>> q.unknowns, len(q.T), len(q.line)     # of 217 vertices, 384 triangles, 48 on the line
+    (37, 64, 10)
+    >>> sector_mesh(build_from_profile(*cap_profile(120.0)[:2], 8)) is None
+    True
+    """
+    counts = np.diff(m.ring_start)
+    if counts[0] != 1 or np.any(counts[1:] % 6):
+        return None
+    topo = _sector_topology(tuple(int(c) for c in counts),
+                            np.ascontiguousarray(m.T, dtype=np.int64).tobytes())
+    if topo is None:
+        return None
+    vertices, of_full, Ts, line, outside, rot = topo
+    X, D = m.X, m.D
+    c, s = 0.5, 0.5 * np.sqrt(3.0)
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    scale = atol * max(1.0, float(np.abs(X).max()))
+    if np.abs(X[rot] - X @ R.T).max() > scale or np.abs(D[rot] - D @ R.T).max() > atol:
+        return None
+    zero = np.zeros((1, 3))
+    Xs = np.concatenate([X[vertices], X[outside], zero])
+    Ds = np.concatenate([D[vertices], D[outside], zero])
+    tie = np.concatenate([np.arange(len(vertices)), of_full[outside], [0]])
+    return SectorMesh(X=Xs, D=Ds, T=np.array(Ts), line=np.array(line), vertices=vertices,
+                      of_full=of_full, tie=tie, X_full=X, D_full=D)

@@ -61,8 +61,8 @@ class DropProblem:
                  tie=None):
         """``tie`` (optional, flat substrates): the unknown of every vertex, a vertex that
         shares another's move amplitude (:mod:`.mirror`'s points on the plane below a
-        vertex) indexing that vertex's; the unknowns are the first ``max(tie) + 1``
-        vertices, tied to themselves, and the line's vertices are among them."""
+        vertex, a sextant's feet in the next sextant) indexing that vertex's; the unknowns
+        are the first ``max(tie) + 1`` vertices, tied to themselves."""
         self.X0, self.D, self.T, self.line = X0, D, T, line
         self.bond, self.wall, self.V0 = float(bond), wall, float(V0)
         self.groove = groove
@@ -82,9 +82,13 @@ class DropProblem:
         self._Tu = Tu
         e = np.stack([line, np.concatenate((line[1:], line[:1]))], 1)   # (i, i + 1)
         self._Dl = D[e][:, :, :2]                                  # (m, 2, 2)
-        self._lrows = np.broadcast_to(e[:, :, None], (len(e), 2, 2)).ravel()
-        self._lcols = np.broadcast_to(e[:, None, :], (len(e), 2, 2)).ravel()
+        eu = e if tie is None else tie[e]
+        self._lrows = np.broadcast_to(eu[:, :, None], (len(e), 2, 2)).ravel()
+        self._lcols = np.broadcast_to(eu[:, None, :], (len(e), 2, 2)).ravel()
         self._Dline = D[line, :2]
+        # the unknowns the line's moves act on (with ties, one may take several vertices)
+        self._line_u = line if tie is None else tie[line]
+        self._line_shared = len(np.unique(self._line_u)) < len(line)
         # per-topology constants of the fused kernel (fixed directions D, flat substrate),
         # coordinate-major ((3 xyz, N) positions, (3 xyz, 3 corners, M) per-triangle data,
         # so that its products run over contiguous rows): corner k's pair (k+1, k+2) cross
@@ -256,7 +260,11 @@ class DropProblem:
         E = E + Ew
         N = self.N
         gs = np.bincount(self._TTf, weights=gt.ravel(), minlength=N)
-        gs[self.line] += np.einsum("ik,ik->i", gw, self._Dline)
+        gl = np.einsum("ik,ik->i", gw, self._Dline)
+        if self._line_shared:
+            np.add.at(gs, self._line_u, gl)
+        else:
+            gs[self._line_u] += gl
         gVs = np.bincount(self._TTf, weights=gV.ravel(), minlength=N)
 
         def hess(p):

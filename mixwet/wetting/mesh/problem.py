@@ -102,6 +102,10 @@ class MeshProblem:
     mirror : bool
         The wall is even in y: levels whose start mesh is mirror symmetric about y = 0 are
         solved on its half (:mod:`.mirror`); the effective groove model's bands.
+    sextant : bool
+        The wall is homogeneous and the substrate flat: levels whose round mesh is invariant
+        under turns of 60 deg about the axis are solved on one sextant (:mod:`.mirror`);
+        flat substrates.
     resolution_law : {"flat", "striped", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
@@ -141,6 +145,7 @@ class MeshProblem:
     maxiter: int = 60
     early_chord: bool = False
     mirror: bool = False
+    sextant: bool = False
     resolution_law: str = "uncalibrated"
     feature_length: float | None = None
     record: dict = field(default_factory=dict)

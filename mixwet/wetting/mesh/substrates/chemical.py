@@ -68,7 +68,7 @@ def chemical_problem(scene, delta: float | None = None, *, gtol: float = 1e-10,
     w_base = float(wall_tension(1.0, theta))
     common = dict(gtol=gtol, maxiter=int(maxiter), early_chord=True)
     if isinstance(sub, Flat) or (isinstance(sub, Grooved) and sub.depth == 0.0):
-        return MeshProblem(scene, uniform_wall(w_base), theta, isotropic=True,
+        return MeshProblem(scene, uniform_wall(w_base), theta, isotropic=True, sextant=True,
                            resolution_law="flat", **common)
     if isinstance(sub, Striped):
         L = float(scene.volume) ** (1.0 / 3.0)
