@@ -191,3 +191,42 @@ def test_a_band_solve_to_tol_started_finer_is_the_refined_solve_to_the_bit():
     for k in ("base_diameter_parallel", "base_diameter_perpendicular", "height", "energy",
               "contact_angle_perpendicular", "error_estimate"):
         assert getattr(hinted, k) == getattr(ref, k)
+
+
+def test_walk_guess_is_the_secant_in_one_over_b():
+    """The coarse walk's guess: the angle across, close to linear in 1/b, extrapolated
+    through the last two probes to 2 deg past the limit. Probes of a seed-grid drop (9 uL,
+    gamma_lv 0.0225 N/m, theta_Y 64 deg on grooved-polycarbonate, limit 114 deg; measured
+    2026-12-24): 83.29 deg at b/a_W = 0.7, 104.89 at 0.5; the coarse root lies at 0.44-0.446
+    (113.9 deg at 0.446) and 0.437 gave 115.57 deg."""
+    a_w = 1.0
+    b = effective._walk_guess((0.7 * a_w, 83.29 - 114.0), (0.5 * a_w, 104.89 - 114.0))
+    u = 1 / 0.5 + (2.0 + 9.11) * (1 / 0.5 - 1 / 0.7) / 21.6     # the secant by hand
+    assert b == pytest.approx(1 / u, rel=1e-12)
+    assert 0.43 < b < 0.44                  # just past the root, on the bracketing side
+    # no guess from one probe, or where the angle does not rise as the band narrows
+    assert effective._walk_guess(None, (0.7, -30.0)) is None
+    assert effective._walk_guess((0.7, -20.0), (0.5, -25.0)) is None
+    assert effective._walk_guess((0.5, -20.0), (0.7, -10.0)) is None
+
+
+# ~2 s: one Gibbs-regime forward solve of the seed grid
+def test_coarse_walk_brackets_the_root_without_the_wide_steps(monkeypatch):
+    """The walk's guesses bracket the coarse root a few degrees wide: no probe at the fixed
+    0.35 a_W step, which on this drop overshot to 141.6 deg (the walk before: 1.05, 0.7,
+    0.5, 0.35 a_W, then two regula falsi probes)."""
+    probes = []
+    inner = effective._solve_band
+
+    def counted(scene, tol, b, a_w, **kw):
+        if kw.get("rings") is not None and kw.get("extrapolate") is False:
+            probes.append(b / a_w)
+        return inner(scene, tol, b, a_w, **kw)
+
+    monkeypatch.setattr(effective, "_solve_band", counted)
+    sc = Scene(volume=9e-9, surface_tension=0.0225, contact_angle=64.0, density=790.0,
+               gravity=9.80665, substrate=SUB)
+    r = effective.solve_grooved_effective(sc, 1e-3)
+    assert r.extra["pinning"] == "Gibbs limit"
+    assert probes[:2] == pytest.approx([1.05, 0.7], rel=1e-12) and len(probes) <= 5
+    assert all(p > 0.42 for p in probes)

@@ -344,6 +344,26 @@ def _inverse_quadratic(lo, f_lo, hi, f_hi, third):
     return b if lo + margin < b < hi - margin else None
 
 
+# the walk's guess aims this far past the limit [deg], so that it lands beyond the root
+_WALK_AIM_DEG = 2.0
+
+
+def _walk_guess(p1, p2) -> float | None:
+    """Band half-width [m] at which the angle across is predicted _WALK_AIM_DEG above the
+    limit, by the secant in 1/b through the walk's last two probes (b [m], f [deg], f the
+    angle across minus the limit, both below it), or None (fewer than two, or f not rising
+    as the band narrows). The angle across is close to linear in 1/b: on the seed's grooved
+    drops 57, 83, 105 and 141 deg at b/a_W = 1.05, 0.7, 0.5, 0.35 (theta_Y 64 deg)."""
+    if p1 is None:
+        return None
+    (b1, f1), (b2, f2) = p1, p2
+    du = 1.0 / b2 - 1.0 / b1
+    if du <= 0 or f2 <= f1:
+        return None
+    u = 1.0 / b2 + (_WALK_AIM_DEG - f2) * du / (f2 - f1)
+    return 1.0 / u if u > 0 else None
+
+
 def _coarse_close(coarse, pitch) -> bool:
     """True when the last coarse probe (b [m], f [deg]) lies within _COARSE_EDGES pitches of
     the coarse root, by the secant through the last two probes."""
@@ -499,8 +519,30 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         third = None    # the last bracket end the walk or the regula falsi replaced (b, f)
         th_inf = rivulet_limit_deg(th_w)
         rivulet = th_inf is not None and lim >= th_inf
+        bracketed = False
         for frac in () if rivulet else (0.7, 0.5, 0.35, 0.25, 0.12):
             lo = frac * a_w
+            # where the last two probes put the root before this step, up to two probes
+            # just past it first (a bracket a few degrees wide, not the step's 30 %)
+            for _ in range(2):
+                guess = _walk_guess(third, (hi, f_hi))
+                if guess is None or not 0.5 * hi < guess < hi:
+                    break
+                guess = min(guess, 0.99 * hi)
+                try:
+                    f_g = theta_perp(guess, 1e-3, rings=16, retry=False)[0] - lim
+                except ConvergenceError:
+                    break
+                coarse.append((guess, f_g))
+                if f_g > 0:
+                    lo, f_lo, bracketed = guess, f_g, True
+                    break
+                third = (hi, f_hi)
+                hi, f_hi = guess, f_g
+            if bracketed:
+                break
+            if lo >= hi:      # the guesses went past this step already
+                continue
             for attempt in range(3):
                 try:
                     f_lo = theta_perp(lo, 1e-3, rings=16, retry=attempt > 0)[0] - lim
