@@ -144,7 +144,7 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
     if problem.mirror and surface is None and not problem.y0 and not force:
         half = half_mesh(m)
     if half is not None:
-        lv, s0 = _solve_half(problem, m, half, n, s0, state)
+        lv, s0 = _solve_reduced(problem, m, half, n, s0, state)
         if lv is not None:
             return lv
     sector = None
@@ -152,7 +152,7 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
             and not force and problem.stretch == 1.0 and problem.line_factor == 1.0):
         sector = sector_mesh(m)
     if sector is not None:
-        lv, s0 = _solve_sector(problem, m, sector, n, s0, state)
+        lv, s0 = _solve_reduced(problem, m, sector, n, s0, state)
         if lv is not None:
             return lv
     prob = DropProblem(X0, D0, m.T, m.line, bond, wall, 1.0, groove=surface)
@@ -212,41 +212,24 @@ def _level(problem, m, n, X, seed, parts, p, info, q, maint) -> MeshLevel:
                      quality=q, maintenance=maint, self_similar=self_similar)
 
 
-def _solve_half(problem, m, half, n, s0, state):
-    """The level solved on the y >= 0 half of its mirror-symmetric mesh (:mod:`.mirror`):
-    (level, None), or (None, the half's solution on the whole mesh) where its quality calls
-    for maintenance, which the whole mesh then gets, started there."""
-    prob = DropProblem(half.X, half.D, half.T, half.line, problem.bond, problem.wall, 0.5,
-                       tie=half.tie)
-    s, p, info = minimise(prob, None if s0 is None else s0[half.vertices], gtol=problem.gtol,
+def _solve_reduced(problem, m, red, n, s0, state):
+    """The level solved on the reduced mesh ``red`` of its symmetric mesh (:mod:`.mirror`:
+    the y >= 0 half, or one sextant), at 1 / ``red.weight`` of the volume and of every
+    energy term: (level, None), or (None, the reduced solution on the whole mesh) where its
+    quality calls for maintenance, which the whole mesh then gets, started there."""
+    prob = DropProblem(red.X, red.D, red.T, red.line, problem.bond, problem.wall,
+                       1.0 / red.weight, tie=red.tie)
+    s, p, info = minimise(prob, None if s0 is None else s0[red.vertices], gtol=problem.gtol,
                           maxiter=problem.maxiter, state=state, early_chord=problem.early_chord)
-    X = half.full_positions(prob.positions(s))
+    X = red.whole(prob, s)
     q = mesh_quality(X, m.T, m.D)
     if q["inverted"] or q["min_quality"] < Q_MIN:
-        return None, s[half.of_full]
+        return None, s[red.of_full]
     maint = maintain_quality(prob, m, s, p, info, before=q).report   # nothing to maintain
-    info = dict(info, half=True)
-    parts = {k: (2.0 * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
+    info = dict(info, **{red.kind: True})
+    parts = {k: (red.weight * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
              for k, v in prob.parts(s).items()}
-    return _level(problem, m, n, X, s[half.of_full], parts, p, info, q, maint), None
-
-
-def _solve_sector(problem, m, sector, n, s0, state):
-    """The level solved on one sextant of its round mesh (:func:`.mirror.sector_mesh`): as
-    :func:`_solve_half`, at a sixth of the volume and of every energy term."""
-    prob = DropProblem(sector.X, sector.D, sector.T, sector.line, problem.bond, problem.wall,
-                       1.0 / 6.0, tie=sector.tie)
-    s, p, info = minimise(prob, None if s0 is None else s0[sector.vertices], gtol=problem.gtol,
-                          maxiter=problem.maxiter, state=state, early_chord=problem.early_chord)
-    X = sector.full_positions(s)
-    q = mesh_quality(X, m.T, m.D)
-    if q["inverted"] or q["min_quality"] < Q_MIN:
-        return None, s[sector.of_full]
-    maint = maintain_quality(prob, m, s, p, info, before=q).report   # nothing to maintain
-    info = dict(info, sextant=True)
-    parts = {k: (6.0 * v if k in ("A", "Asl", "Z", "Ew", "V", "E") else v)
-             for k, v in prob.parts(s).items()}
-    return _level(problem, m, n, X, s[sector.of_full], parts, p, info, q, maint), None
+    return _level(problem, m, n, X, s[red.of_full], parts, p, info, q, maint), None
 
 
 def _one_family(sols, ns, problem):

@@ -74,12 +74,19 @@ class HalfMesh:
     side: np.ndarray
     tie: np.ndarray | None = None
 
+    weight = 2.0     # the whole mesh's volume and energy terms over the half's
+    kind = "half"
+
     def full_positions(self, Xh: np.ndarray) -> np.ndarray:
         """Whole-mesh positions (N, 3) from half positions (Nh, 3): each vertex or its
         mirror image (x, -y, z)."""
         X = Xh[self.of_full]
         X[:, 1] *= self.side
         return X
+
+    def whole(self, prob, s: np.ndarray) -> np.ndarray:
+        """Whole-mesh positions at the half problem ``prob``'s unknowns ``s``."""
+        return self.full_positions(prob.positions(s))
 
     @property
     def unknowns(self) -> int:
@@ -220,9 +227,16 @@ class SectorMesh:
     X_full: np.ndarray
     D_full: np.ndarray
 
+    weight = 6.0
+    kind = "sextant"
+
     def full_positions(self, s: np.ndarray) -> np.ndarray:
         """Whole-mesh positions (N, 3) at the sextant's unknowns ``s``."""
         return self.X_full + s[self.of_full][:, None] * self.D_full
+
+    def whole(self, prob, s: np.ndarray) -> np.ndarray:
+        """Whole-mesh positions at the sextant problem's unknowns ``s``."""
+        return self.full_positions(s)
 
     @property
     def unknowns(self) -> int:
