@@ -39,7 +39,26 @@ __all__ = ["HalfMesh", "half_mesh", "SectorMesh", "sector_mesh"]
 
 
 @dataclass(frozen=True)
-class HalfMesh:
+class _Reduced:
+    """What every reduced mesh has (:class:`HalfMesh`, :class:`SectorMesh`): its vertices'
+    positions and move directions, triangles and contact line, the whole-mesh index of each
+    unknown's vertex, and the unknown of every whole-mesh vertex."""
+
+    X: np.ndarray
+    D: np.ndarray
+    T: np.ndarray
+    line: np.ndarray
+    vertices: np.ndarray
+    of_full: np.ndarray
+
+    @property
+    def unknowns(self) -> int:
+        """Number of move amplitudes (the reduced mesh's own vertices, without the feet)."""
+        return len(self.vertices)
+
+
+@dataclass(frozen=True)
+class HalfMesh(_Reduced):
     """The y >= 0 half of a mirror-symmetric :class:`.build.RingMesh`.
 
     Attributes
@@ -65,12 +84,6 @@ class HalfMesh:
         :class:`.newton.DropProblem`), else None.
     """
 
-    X: np.ndarray
-    D: np.ndarray
-    T: np.ndarray
-    line: np.ndarray
-    vertices: np.ndarray
-    of_full: np.ndarray
     side: np.ndarray
     tie: np.ndarray | None = None
 
@@ -87,11 +100,6 @@ class HalfMesh:
     def whole(self, prob, s: np.ndarray) -> np.ndarray:
         """Whole-mesh positions at the half problem ``prob``'s unknowns ``s``."""
         return self.full_positions(prob.positions(s))
-
-    @property
-    def unknowns(self) -> int:
-        """Number of move amplitudes (the half's vertices, without the feet)."""
-        return len(self.vertices)
 
 
 def _ring_places(ring_start: np.ndarray):
@@ -191,7 +199,7 @@ def half_mesh(m: RingMesh, atol: float = 1e-12) -> HalfMesh | None:
 
 
 @dataclass(frozen=True)
-class SectorMesh:
+class SectorMesh(_Reduced):
     """One sextant of a round :class:`.build.RingMesh` that is invariant under turns of
     60 deg about the z axis (:func:`sector_mesh`).
 
@@ -217,12 +225,6 @@ class SectorMesh:
         The whole mesh's positions and move directions, for :meth:`full_positions`.
     """
 
-    X: np.ndarray
-    D: np.ndarray
-    T: np.ndarray
-    line: np.ndarray
-    vertices: np.ndarray
-    of_full: np.ndarray
     tie: np.ndarray
     X_full: np.ndarray
     D_full: np.ndarray
@@ -237,10 +239,6 @@ class SectorMesh:
     def whole(self, prob, s: np.ndarray) -> np.ndarray:
         """Whole-mesh positions at the sextant problem's unknowns ``s``."""
         return self.full_positions(s)
-
-    @property
-    def unknowns(self) -> int:
-        return len(self.vertices)
 
 
 @functools.lru_cache(maxsize=64)
