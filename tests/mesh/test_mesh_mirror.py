@@ -179,6 +179,12 @@ def test_steep_drops_without_a_sextant_are_solved_whole():
     from mixwet.wetting.mesh.mirror import sector_mesh
 
     assert sector_mesh(build_from_profile(*cap_profile(120.0)[:2], 8)) is None
+    # nor where one triangle breaks the rotation pattern (its turned image is not a triangle)
+    m = build_from_profile(*cap_profile(60.0)[:2], 8)
+    T = m.T.copy()
+    T[100, 0] = T[200, 0] if T[200, 0] not in T[100] else T[201, 0]
+    assert sector_mesh(dataclasses.replace(m, T=T)) is None
+    assert sector_mesh(m) is not None
     r = solve_problem(_flat(120.0, 0.0), None, rings=8)
     assert not any(r.extra["sextant_mesh"]) and r.converged
 

@@ -148,8 +148,7 @@ def solve_level(problem: MeshProblem, n: int, seeds=(), *, coarse: MeshLevel | N
         if lv is not None:
             return lv
     sector = None
-    if (problem.sextant and surface is None and wall.uniform is not None and not problem.y0
-            and not force and problem.stretch == 1.0 and problem.line_factor == 1.0):
+    if problem.sextant and wall.uniform is not None and surface is None and not force:
         sector = sector_mesh(m)
     if sector is not None:
         lv, s0 = _solve_reduced(problem, m, sector, n, s0, state)

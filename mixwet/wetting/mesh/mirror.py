@@ -254,20 +254,21 @@ def _sector_topology(counts: tuple, T_bytes: bytes):
     j = np.arange(N) - start[ring]
     k6 = np.maximum(counts[ring] // 6, 1)            # the apex is its own orbit
     rot = start[ring] + (j + counts[ring] // 6) % counts[ring]        # phi -> phi + 60 deg
-    rows = _rows(T)
-    if not np.array_equal(_rows(rot[T]), rows):
-        return None
     own = (ring == 0) | (j < counts[ring] // 6)
     vertices = np.nonzero(own)[0]
     index = np.full(N, -1)
     index[vertices] = np.arange(len(vertices))
     of_full = index[start[ring] + j % k6]
     # the image of every triangle under the turn, by its sorted vertex triple as one int64
-    # (N^3 < 2^63 up to 2 million vertices; the 256-ring cap has about 200,000)
+    # (N^3 < 2^63 up to 2 million vertices; the 256-ring cap has about 200,000); no sextant
+    # if an image is not a triangle of the mesh
     base = np.array([N * N, N, 1], np.int64)
     k0 = (np.sort(T, 1) * base).sum(1)
+    kr = (np.sort(rot[T], 1) * base).sum(1)
     order = np.argsort(k0)
-    img = order[np.searchsorted(k0[order], (np.sort(rot[T], 1) * base).sum(1))]
+    img = order[np.minimum(np.searchsorted(k0[order], kr), len(T) - 1)]
+    if not np.array_equal(k0[img], kr):
+        return None
     # orbits of six: members t, img[t], ...; keep the member with most corners in the sextant
     members = [np.arange(len(T))]
     for _ in range(5):

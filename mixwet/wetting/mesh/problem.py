@@ -104,8 +104,7 @@ class MeshProblem:
         solved on its half (:mod:`.mirror`); the effective groove model's bands.
     sextant : bool
         The wall is homogeneous and the substrate flat: levels whose round mesh is invariant
-        under turns of 60 deg about the axis are solved on one sextant (:mod:`.mirror`);
-        flat substrates.
+        under turns of 60 deg about the axis are solved on one sextant (:mod:`.mirror`).
     resolution_law : {"flat", "striped", "uncalibrated"}
         Which calibrated law of the error estimate picks the first resolution and the
         next one (:func:`.richardson.plan_rings`); "uncalibrated" (the default) is the h^2
