@@ -12,14 +12,18 @@ striped scene a solve at n1 = 64 extrapolated (its own estimate is stated in the
 The calibration angles (20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg) differ from the
 angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
 
-Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check |
---striped-grid]`` (``--check``: the held-out grid of the tests' angles and Bond numbers;
-``--striped-grid``: striped scenes that neither the tests nor the benchmark solve, at fixed
-rings and along the user's path ``solve_mesh(scene, tol=...)``, against a 96-ring solve, about
-two minutes; ``--delta-factor F`` smooths their stripe edges over F times the narrower of
-stripe and gap instead of the default 0.1); ``... table.csv --fit``
-recomputes the estimate of every solve of a written table from its raw levels and refits
-the law of richardson.py (``_LAW_A``, ``_LAW_B``) on it
+Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check
+| --striped-grid | --striped-check | --grooved-grid]`` (``--check``: the held-out grid of the
+tests' angles and Bond numbers; ``--striped-grid``: striped scenes that neither the tests nor
+the benchmark solve, at fixed rings and along the user's path ``solve_mesh(scene, tol=...)``,
+against a 96-ring solve, about two minutes; ``--striped-check``: the same on a second held-out
+set, STRIPED_CHECK; ``--delta-factor F`` smooths their stripe edges over F times the narrower
+of stripe and gap instead of the default 0.1; ``--grooved-grid``: held-out grooved scenes along
+the user's path, the explicit model against its finest reachable solve and the effective model
+against itself at four times the rings, about five minutes). True errors below MEASURABLE times
+the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
+the estimate of every solve of a written table from its raw levels and refits the law of
+richardson.py (``_LAW_A``, ``_LAW_B``) on it
 (about 5 minutes for the flat grid on a 2-core machine).
 """
 
@@ -51,9 +55,18 @@ STRIPED_GRID = ((45.0, (3.0, 0.8, 35.0), 0.0), (80.0, (3.0, 1.2, 60.0), 0.0),
                 (95.0, (3.0, 1.0, 110.0), 0.0), (65.0, (1.5, 0.5, 40.0), 1.0),
                 (55.0, (2.5, 1.4, 75.0), 1.0), (70.0, (1.2, 0.6, 45.0), 0.0),
                 (40.0, (2.0, 0.7, 55.0), 0.0), (85.0, (1.8, 0.9, 65.0), 2.0))
+# a second held-out set (2026-12-24), chosen after the first had been used to set the
+# striped estimate: none of its scenes was looked at before it was measured
+STRIPED_CHECK = ((50.0, (2.2, 0.9, 40.0), 0.5), (75.0, (2.8, 1.0, 55.0), 0.0),
+                 (60.0, (1.6, 0.6, 50.0), 1.5), (90.0, (2.4, 1.1, 70.0), 0.0),
+                 (35.0, (1.9, 0.8, 45.0), 0.0), (70.0, (3.2, 1.5, 85.0), 1.0),
+                 (100.0, (2.6, 1.2, 90.0), 0.0), (45.0, (1.4, 0.5, 30.0), 3.0))
 STRIPED_RINGS = (8, 12, 16, 20, 24, 28, 32, 40, 48, 64)
 STRIPED_TOLS = (1e-3, 1e-4, 3e-5, 1e-5)
 STRIPED_REF_RINGS = 96
+# a true error counts as measured only where it is at least this many times the reference's
+# own error estimate (below, the reference's error may be all that is compared)
+MEASURABLE = 3.0
 
 
 def _reference(sc):
@@ -159,15 +172,56 @@ def fit(path):
               f"(within a factor {worst:.2f})")
 
 
-def striped_grid(path, delta_factor=0.1):
-    """Fixed-ring and user-path solves of STRIPED_GRID, stripe edges smoothed over
-    ``delta_factor`` times the narrower of stripe and gap, against a STRIPED_REF_RINGS solve:
-    one CSV row per solve with the worst output's true error over the estimate and the
-    solve's ``stripe_resolution``."""
+def _summary(rows, modes):
+    """Print, per mode, true / estimate over the solves whose true error is measured
+    (at least MEASURABLE times the reference's estimate), and the refused solves."""
     import numpy as np
 
+    for mode in modes:
+        got = [r for r in rows if r["mode"] == mode and "ratio" in r]
+        q = np.array([r["ratio"] for r in got if r["measurable"]])
+        refused = sum(1 for r in rows if r["mode"] == mode and r["note"])
+        wall = sum(r["wall"] for r in rows if r["mode"] == mode)
+        head = (f"{mode}: {len(got)} answers, {len(q)} measured" + (
+            f", true/estimate median {np.median(q):.3f}, max {q.max():.3f}, above 1: "
+            f"{int((q > 1).sum())}" if len(q) else ""))
+        print(f"{head}; refused: {refused}; wall time {wall:.1f} s (refused solves included)")
+        for name, keep in (("resolved", lambda x: x <= 1.0), ("not resolved", lambda x: x > 1.0)):
+            q = np.array([r["ratio"] for r in got if r["measurable"]
+                          and r.get("stripe_resolution") is not None
+                          and keep(r["stripe_resolution"])])
+            if len(q):
+                print(f"  stripe_resolution {name}: {len(q)} measured, median "
+                      f"{np.median(q):.3f}, max {q.max():.3f}, above 1: {int((q > 1).sum())}")
+
+
+def _compare(row, r, ref, ref_estimate, wall):
+    """``row`` completed with the worst output's true error of ``r`` against ``ref`` and
+    the solve's wall time [s]."""
+    true = {k: abs(v / ref[k] - 1.0) for k, v in _values(r).items()}
+    worst = max(true, key=true.get)
+    return row | dict(levels="/".join(map(str, r.extra["levels"])), estimate=r.error_estimate,
+                      true=true[worst], worst=worst, ratio=true[worst] / r.error_estimate,
+                      measurable=bool(true[worst] >= MEASURABLE * ref_estimate),
+                      converged=r.converged, wall=round(wall, 4),
+                      stripe_resolution=r.extra.get("stripe_resolution"), note="")
+
+
+def _write(path, rows, fields):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fields, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def striped_grid(path, delta_factor=0.1, scenes=STRIPED_GRID):
+    """Fixed-ring and user-path solves of ``scenes`` (STRIPED_GRID or STRIPED_CHECK),
+    stripe edges smoothed over ``delta_factor`` times the narrower of stripe and gap,
+    against a STRIPED_REF_RINGS solve: one CSV row per solve with the worst output's true
+    error over the estimate, whether that error is measured (MEASURABLE) and the solve's
+    ``stripe_resolution``."""
     rows = []
-    for theta, (period, width, theta_s), rg in STRIPED_GRID:
+    for theta, (period, width, theta_s), rg in scenes:
         sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=theta, density=rg,
                    gravity=1.0, substrate=Striped(period=period, width=width,
                                                   contact_angle=theta_s))
@@ -187,34 +241,84 @@ def striped_grid(path, delta_factor=0.1):
                 rows.append(row | dict(note=type(e).__name__,
                                        wall=round(time.perf_counter() - t0, 4)))
                 continue
-            true = {k: abs(v / ref[k] - 1.0) for k, v in _values(r).items()}
-            worst = max(true, key=true.get)
-            rows.append(row | dict(levels="/".join(map(str, r.extra["levels"])),
-                                   estimate=r.error_estimate, true=true[worst], worst=worst,
-                                   ratio=true[worst] / r.error_estimate,
-                                   converged=r.converged, wall=round(time.perf_counter() - t0, 4),
-                                   stripe_resolution=r.extra["stripe_resolution"], note=""))
+            rows.append(_compare(row, r, ref, fine.error_estimate, time.perf_counter() - t0))
             print(theta, period, width, theta_s, rg, mode, value, rows[-1]["ratio"], flush=True)
-    fields = ["theta", "period", "width", "stripe_angle", "rho_g_over_gamma", "delta",
-              "ref_estimate", "mode", "value", "levels", "estimate", "true", "worst", "ratio",
-              "converged", "wall", "stripe_resolution", "note"]
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fields)
-        w.writeheader()
-        w.writerows(rows)
-    for mode in ("rings", "tol"):
-        q = np.array([r["ratio"] for r in rows if r["mode"] == mode and "ratio" in r])
-        refused = sum(1 for r in rows if r["mode"] == mode and r["note"])
-        wall = sum(r["wall"] for r in rows if r["mode"] == mode)
-        print(f"{mode}: {len(q)} solves, true/estimate median {np.median(q):.3f}, "
-              f"max {q.max():.3f}, above 1: {int((q > 1).sum())}; refused: {refused}; "
-              f"wall time {wall:.1f} s (refused solves included)")
-        for name, keep in (("resolved", lambda x: x <= 1.0), ("not resolved", lambda x: x > 1.0)):
-            q = np.array([r["ratio"] for r in rows if r["mode"] == mode and "ratio" in r
-                          and keep(r["stripe_resolution"])])
-            if len(q):
-                print(f"  stripe_resolution {name}: {len(q)} solves, median {np.median(q):.3f}, "
-                      f"max {q.max():.3f}, above 1: {int((q > 1).sum())}")
+    _write(path, rows, ["theta", "period", "width", "stripe_angle", "rho_g_over_gamma", "delta",
+                        "ref_estimate", "mode", "value", "levels", "estimate", "true", "worst",
+                        "ratio", "measurable", "converged", "wall", "stripe_resolution", "note"])
+    _summary(rows, ("rings", "tol"))
+
+
+# held-out grooved scenes, 1 uL water-like drops (mixwet.bench.stability.grid_scene; that
+# grid solves theta 60 deg, Bo 1, pitch 0.5 mm, depth/pitch 0.05, 0.2 and 0.1 rectangular):
+# (theta, Bo, pitch [mm], depth / pitch, profile), the explicit model
+GROOVED_EXPLICIT = ((50.0, 0.5, 0.4, 0.08, "sinusoidal"), (75.0, 1.5, 0.6, 0.15, "sinusoidal"),
+                    (90.0, 0.2, 0.3, 0.1, "sinusoidal"), (65.0, 1.0, 0.5, 0.08, "rectangular"))
+GROOVED_TOLS = (1e-2, 3e-3, 1e-3, 3e-4)
+# the reference: the first of these tolerances the explicit model reaches (tighter ones
+# raise ConvergenceError at the 256-ring cap on some of these scenes)
+GROOVED_REF_TOLS = (1e-5, 3e-5, 1e-4, 3e-4)
+# the effective model: the seed's 9 uL drop of methanol + ethanol (x = 0.5, 298.15 K) on
+# grooved-polycarbonate at Young angles the stability grid does not solve (it has 45, 70
+# and 90 deg), against the same model at four times the answer's middle ring count
+EFFECTIVE_THETAS = (40.0, 55.0, 80.0)
+EFFECTIVE_TOLS = (1e-2, 1e-3)
+
+
+def grooved_grid(path):
+    """User-path solves of GROOVED_EXPLICIT (explicit model) and of the seed's drop at
+    EFFECTIVE_THETAS (effective model): one CSV row per solve, as :func:`striped_grid`."""
+    from mixwet.bench.stability import grid_scene
+    from mixwet.errors import MixwetError
+    from mixwet.scenes import scene_from_mixture
+    from mixwet.wetting.substrate import Grooved
+
+    rows = []
+
+    def run(label, sc, tols, model, reference):
+        for tol in tols:
+            row = dict(model=model, scene=label, mode="tol", value=tol)
+            t0 = time.perf_counter()
+            try:
+                r = solve_mesh(sc, tol=tol, grooves=model)
+            except MixwetError as e:
+                rows.append(row | dict(note=type(e).__name__,
+                                       wall=round(time.perf_counter() - t0, 4)))
+                continue
+            wall = time.perf_counter() - t0
+            fine = reference(r)
+            rows.append(_compare(row, r, _values(fine), fine.error_estimate, wall)
+                        | dict(ref_estimate=fine.error_estimate,
+                               ref_levels="/".join(map(str, fine.extra["levels"]))))
+            print(model, label, tol, rows[-1]["ratio"], rows[-1]["measurable"], flush=True)
+
+    mm = 1e-3
+    for theta, bo, pitch, depth, prof in GROOVED_EXPLICIT:
+        kw = {"ridge_width": 0.4 * pitch * mm} if prof == "rectangular" else {}
+        sc = grid_scene(theta, bo, 1e-9, Grooved(pitch=pitch * mm, depth=depth * pitch * mm,
+                                                 profile=prof, **kw))
+        for t in GROOVED_REF_TOLS:
+            try:
+                ref = solve_mesh(sc, tol=t, grooves="explicit")
+                break
+            except MixwetError:
+                continue
+        run(f"{prof} theta {theta:g} Bo {bo:g} pitch {pitch:g} mm depth/pitch {depth:g}", sc,
+            GROOVED_TOLS, "explicit", lambda r, ref=ref: ref)
+    m = scene_from_mixture("methanol-ethanol", 0.5, 298.15, "grooved-polycarbonate",
+                           volume=9e-9)
+    for theta in EFFECTIVE_THETAS:
+        sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=theta,
+                   density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
+        run(f"seed drop theta {theta:g}", sc, EFFECTIVE_TOLS, "effective",
+            lambda r, sc=sc: solve_mesh(sc, tol=1e-3, grooves="effective",
+                                        rings=min(4 * int(r.extra["levels"][1]), 128)))
+    _write(path, rows, ["model", "scene", "ref_estimate", "ref_levels", "mode", "value",
+                        "levels", "estimate", "true", "worst", "ratio", "measurable",
+                        "converged", "wall", "note"])
+    for model in ("explicit", "effective"):
+        print(model, end=" ")
+        _summary([r for r in rows if r["model"] == model], ("tol",))
 
 
 def main(argv=None):
@@ -223,9 +327,12 @@ def main(argv=None):
     if "--fit" in argv:
         fit(path)
         return
-    if "--striped-grid" in argv:
+    if "--striped-grid" in argv or "--striped-check" in argv:
         factor = float(argv[argv.index("--delta-factor") + 1]) if "--delta-factor" in argv else 0.1
-        striped_grid(path, factor)
+        striped_grid(path, factor, STRIPED_CHECK if "--striped-check" in argv else STRIPED_GRID)
+        return
+    if "--grooved-grid" in argv:
+        grooved_grid(path)
         return
     rows = []
     if "--striped" in argv:

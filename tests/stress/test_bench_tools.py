@@ -241,3 +241,27 @@ def test_quick_mesh_run_writes_the_users_path(tmp_path):
     h = json.loads((tmp_path / "r" / "headline.json").read_text())
     assert len(h["mesh_user_path"]["rows"]) == len(rows)
     assert "as users call it" in _readme_section().render(h) and report.exists()
+
+
+def test_calibration_counts_only_errors_the_reference_can_measure(capsys):
+    # a true error below MEASURABLE (3) times the reference's own estimate is not a measurement:
+    # the reference's error may be all that is compared
+    from types import SimpleNamespace
+
+    from benchmarks.calibrate_mesh_estimate import KEYS, MEASURABLE, _compare, _summary
+
+    ref = dict.fromkeys(KEYS, 1.0)
+
+    def answer(err):
+        return SimpleNamespace(error_estimate=1e-4, converged=True,
+                               extra={"levels": [10, 20, 40]},
+                               **{k: 1.0 + (err if k == "height" else 0.0) for k in KEYS})
+
+    rows = [_compare(dict(mode="tol"), answer(e), ref, 1e-5, 0.1) for e in (2e-5, 5e-5)]
+    assert MEASURABLE == 3.0
+    assert [r["measurable"] for r in rows] == [False, True]
+    assert rows[1]["worst"] == "height" and rows[1]["ratio"] == pytest.approx(0.5)
+    _summary(rows + [dict(mode="tol", note="ConvergenceError", wall=1.0)], ("tol",))
+    out = capsys.readouterr().out
+    assert "2 answers, 1 measured, true/estimate median 0.500, max 0.500" in out
+    assert "refused: 1" in out
