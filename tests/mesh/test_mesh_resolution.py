@@ -164,3 +164,31 @@ def test_four_level_estimate_needs_a_coarse_level_that_resolves_the_smoothing():
     r = solve_mesh(STRIPED, tol=1e-3)
     assert r.extra["levels"] == [10, 20, 40]
     assert r.extra["four_level_estimate_rings"] is None
+
+
+def test_unresolved_stripes_take_every_outputs_observed_order():
+    # a coarsest level spacing its line wider than the edge smoothing is pre-asymptotic: the
+    # estimate is at least Roache's GCI 1.25 |d12| / (2^p - 1) of every output whose observed
+    # order p is below 2 (the larger jump where it oscillates), the spoke diameter included
+    import math
+
+    from mixwet.wetting.mesh.richardson import _EST_KEYS
+
+    sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
+               substrate=Striped(period=2.0, width=0.8, contact_angle=50.0))
+    r = solve_mesh(sc, rings=20)
+    assert r.extra["stripe_resolution"] > 1.0
+    raised = []
+    for k in _EST_KEYS:
+        a, b, c = r.extra["raw"][k]
+        d01, d12 = b - a, c - b
+        if d01 * d12 < 0:
+            need = max(abs(d01), abs(d12))
+        else:
+            p = math.log2(abs(d01 / d12))
+            if p >= 2.0:
+                continue
+            need = 1.25 * abs(d12) / (2.0 ** max(p, 0.5) - 1.0)
+        raised.append(k)
+        assert r.error_estimate >= need / abs(float(getattr(r, k))) * (1 - 1e-12), k
+    assert "base_diameter_parallel" in raised   # the rule is exercised on the spoke, too

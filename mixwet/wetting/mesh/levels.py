@@ -368,6 +368,26 @@ def _coarser_level(problem: MeshProblem, sols: dict, n1: int, spoke: tuple,
     return lv
 
 
+# Share of the spoke diameter's log correction taken as its estimate on stripes without the
+# four-level estimate. The correction is the h^2 value's error, which the log fit removes:
+# on the first held-out striped grid (benchmarks/calibrate_mesh_estimate.py --striped-grid,
+# tol 1e-3 and 1e-4) the spoke's true error was 1/70 to 1/1.4 of it, median 1/18. Halved,
+# with the guard below, no measured solve of that grid or of the second held-out set
+# (--striped-check) came out above its estimate.
+_STRIPE_SPOKE_SHARE = 0.5
+
+
+def _smoothing_unresolved(problem: MeshProblem, coarsest: MeshLevel) -> bool:
+    """The coarsest level spaces its contact-line vertices wider than the stripe-edge
+    smoothing. Its three-level estimates are then pre-asymptotic and can collapse by
+    chance (held-out stripes, theta 65 deg, period 1.5: ninefold from n1 = 24 to 28 while
+    the errors did not fall, true/estimate 2.05), so every output, the spoke diameter
+    included, gets Roache's GCI with its observed order wherever that is below 2
+    (:func:`observed_order_error`)."""
+    return (problem.resolution_law == "striped" and problem.feature_length is not None
+            and _line_spacing(coarsest) > problem.feature_length)
+
+
 @dataclass(frozen=True, eq=False)
 class Extrapolation:
     """Richardson extrapolation of the levels (:func:`.richardson.extrapolate_levels`).
@@ -442,8 +462,12 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         if problem.order_check_below is not None:
             # lines pinned at groove or stripe edges: levels need not converge like h^2
             skip = spoke if coarser is None else four_level_keys(spoke, n1)
-            err_vec = observed_order_error(raw, err_vec, keys, skip=skip,
-                                           below=problem.order_check_below)
+            below = problem.order_check_below
+            if problem.resolution_law == "striped" and spoke and extrapolate and coarser is None:
+                err_vec[keys.index(spoke[0])] *= _STRIPE_SPOKE_SHARE
+            if _smoothing_unresolved(problem, lv[0]):
+                skip, below = (), 2.0
+            err_vec = observed_order_error(raw, err_vec, keys, skip=skip, below=below)
         err = estimate(keys, best, err_vec)
         if law == "striped" and not fixed and _line_spacing(lv[0]) > problem.feature_length:
             # the plan's prediction of the line missed: the coarsest level does not resolve

@@ -99,7 +99,10 @@ def stripe_resolution(result) -> float | None:
     the estimate): with delta = 0.3 x the narrower stripe (``--delta-factor 0.3``), 80
     solves, at most 0.65; with the default delta (0.1 x), 4 of 80 above 1, three of them
     (1.1-2.1) at a resolution above 1, the fourth (2.2) on a scene whose reference's own
-    estimate exceeds the error compared.
+    estimate exceeds the error compared. Since levels above 1 get the observed-order
+    estimate of every output (2026-12-24, ``--striped-grid`` and ``--striped-check``,
+    errors counted where at least 3 times the reference's estimate): 119 measured
+    fixed-ring solves, at most 0.65.
 
     Examples
     --------
@@ -123,8 +126,8 @@ def solve_chemical(scene, tol: float | None, delta: float | None = None, *,
     """A drop on a flat or striped substrate: :func:`chemical_problem` solved by the level
     loop (:func:`..levels.solve_problem`; options as :func:`..solver.solve_mesh`). On stripes
     ``extra["stripe_resolution"]`` is :func:`stripe_resolution`: above 1 the coarsest level
-    does not resolve the edge smoothing, where the error estimate was measured to fall
-    below the true error at times (see there)."""
+    does not resolve the edge smoothing, and the estimate of every output takes its
+    observed order (see there)."""
     r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
                       rings=rings, extrapolate=extrapolate)
     res = stripe_resolution(r)
