@@ -192,3 +192,19 @@ def test_unresolved_stripes_take_every_outputs_observed_order():
         raised.append(k)
         assert r.error_estimate >= need / abs(float(getattr(r, k))) * (1 - 1e-12), k
     assert "base_diameter_parallel" in raised   # the rule is exercised on the spoke, too
+
+
+def test_fixed_rings_below_the_floor_on_unresolved_stripes_are_not_converged():
+    # the stability grid's 75 deg stripes (width/period 0.5, default smoothing): at 16 rings
+    # the estimate was measured at 1/1.44 of the error against a 96-ring solve
+    # (docs/methods/mesh.md), so below the tol path's 20-ring floor an unresolved striped
+    # solve is not called converged, whatever its estimate; from 20 rings it is
+    from mixwet.bench.stability import grid_scene
+
+    sc = grid_scene(60.0, 1.0, 1e-9, Striped(period=0.5e-3, width=0.25e-3, contact_angle=75.0))
+    r = solve_mesh(sc, rings=16, tol=1e-3)
+    assert r.extra["stripe_resolution"] > 1.0 and r.error_estimate <= 1e-3
+    assert not r.converged and "rings >= 20" in r.reason
+    r20 = solve_mesh(sc, rings=20, tol=1e-3)
+    assert r20.extra["stripe_resolution"] > 1.0 and r20.error_estimate <= 1e-3 and r20.converged
+    assert solve_mesh(sc, rings=16).converged    # no tol asked: nothing to meet

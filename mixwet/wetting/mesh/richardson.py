@@ -13,7 +13,7 @@ import numpy as np
 
 from ...errors import ConvergenceError
 
-__all__ = ["rings_for_tol", "plan_rings", "next_rings", "predicted_estimate", "striped_resolved",
+__all__ = ["MIN_RINGS", "rings_for_tol", "plan_rings", "next_rings", "predicted_estimate", "striped_resolved",
            "extrapolate_levels", "four_level_keys", "calibrated_coefficients", "estimate",
            "check_asymptotic", "observed_orders"]
 
@@ -30,7 +30,7 @@ _EST_KEYS = ("base_diameter_parallel", "base_diameter_perpendicular", "height", 
 # explicit and effective): there the levels 10/20/40 are the coarsest measured to be in the
 # asymptotic range (stripes too, unless the coarsest level resolves their edge smoothing:
 # see MeshProblem.resolution_law). Flat substrates plan from the calibrated law instead.
-_MIN_RINGS = 20
+MIN_RINGS = 20
 # Old h^2 law of the n/2n extrapolated base radius (theta = 60 deg, Bo 0 and 1): 9e-5 at
 # n = 8, falling as n^-3.3, times 1.5; kept for the grooved floor above.
 _RICH_C, _RICH_P = 1.5 * 9e-5 * 8 ** 3.3, 3.3
@@ -123,7 +123,7 @@ def rings_for_tol(tol: float) -> int:
     (20, 36)
     """
     n = (_RICH_C / tol) ** (1.0 / _RICH_P)
-    return max(_MIN_RINGS, 2 * math.ceil(n / 2 - 1e-9))
+    return max(MIN_RINGS, 2 * math.ceil(n / 2 - 1e-9))
 
 
 def _first_even(pred, tol, n_from, n_to):
@@ -179,7 +179,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
 
 def striped_resolved(resolved_from) -> bool:
     """The striped plan applies: the smoothing is resolved below the 20-ring floor."""
-    return resolved_from is not None and resolved_from < _MIN_RINGS
+    return resolved_from is not None and resolved_from < MIN_RINGS
 
 
 def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
