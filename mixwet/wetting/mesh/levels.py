@@ -369,21 +369,16 @@ def _coarser_level(problem: MeshProblem, sols: dict, n1: int, spoke: tuple,
 
 
 # Share of the spoke diameter's log correction taken as its estimate on stripes without the
-# four-level estimate. The correction is the h^2 value's error, which the log fit removes:
-# on the first held-out striped grid (benchmarks/calibrate_mesh_estimate.py --striped-grid,
-# tol 1e-3 and 1e-4) the spoke's true error was 1/70 to 1/1.4 of it, median 1/18. Halved,
-# with the guard below, no measured solve of that grid or of the second held-out set
-# (--striped-check) came out above its estimate.
+# four-level estimate: the correction is the error of the h^2 value, which the log fit
+# removes (measured on held-out stripes: docs/methods/mesh.md)
 _STRIPE_SPOKE_SHARE = 0.5
 
 
 def _smoothing_unresolved(problem: MeshProblem, coarsest: MeshLevel) -> bool:
     """The coarsest level spaces its contact-line vertices wider than the stripe-edge
-    smoothing. Its three-level estimates are then pre-asymptotic and can collapse by
-    chance (held-out stripes, theta 65 deg, period 1.5: ninefold from n1 = 24 to 28 while
-    the errors did not fall, true/estimate 2.05), so every output, the spoke diameter
-    included, gets Roache's GCI with its observed order wherever that is below 2
-    (:func:`observed_order_error`)."""
+    smoothing: its three-level estimates are pre-asymptotic and can collapse by chance, so
+    every output, the spoke diameter included, gets Roache's GCI with its observed order
+    wherever that is below 2 (:func:`observed_order_error`; docs/methods/mesh.md)."""
     return (problem.resolution_law == "striped" and problem.feature_length is not None
             and _line_spacing(coarsest) > problem.feature_length)
 

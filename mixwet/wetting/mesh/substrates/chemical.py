@@ -100,10 +100,8 @@ def stripe_resolution(result) -> float | None:
     the estimate): with delta = 0.3 x the narrower stripe (``--delta-factor 0.3``), 80
     solves, at most 0.65; with the default delta (0.1 x), 4 of 80 above 1, three of them
     (1.1-2.1) at a resolution above 1, the fourth (2.2) on a scene whose reference's own
-    estimate exceeds the error compared. Since levels above 1 get the observed-order
-    estimate of every output (2026-12-24, ``--striped-grid`` and ``--striped-check``,
-    errors counted where at least 3 times the reference's estimate): 119 measured
-    fixed-ring solves, at most 0.65.
+    estimate exceeds the error compared. Above 1 every output's estimate now takes its
+    observed order (docs/methods/mesh.md has the figures since).
 
     Examples
     --------
@@ -128,9 +126,9 @@ def solve_chemical(scene, tol: float | None, delta: float | None = None, *,
     loop (:func:`..levels.solve_problem`; options as :func:`..solver.solve_mesh`). On stripes
     ``extra["stripe_resolution"]`` is :func:`stripe_resolution`: above 1 the coarsest level
     does not resolve the edge smoothing, and the estimate of every output takes its
-    observed order (see there). There, a ``rings`` below the tol path's 20-ring floor with a
-    ``tol`` gives ``converged=False`` whatever the estimate: on the stability grid's 75 deg
-    stripes (width/period 0.5, resolution 5.1) 16 rings gave 1.44 times the estimate."""
+    observed order (see there). There a ``rings`` below the tol path's 20-ring floor with a
+    ``tol`` gives ``converged=False`` whatever the estimate, which was measured to fall
+    below the true error on such levels (docs/methods/mesh.md)."""
     r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
                       rings=rings, extrapolate=extrapolate)
     res = stripe_resolution(r)
