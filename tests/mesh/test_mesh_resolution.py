@@ -169,7 +169,9 @@ def test_four_level_estimate_needs_a_coarse_level_that_resolves_the_smoothing():
 def test_unresolved_stripes_take_every_outputs_observed_order():
     # a coarsest level spacing its line wider than the edge smoothing is pre-asymptotic: the
     # estimate is at least Roache's GCI 1.25 |d12| / (2^p - 1) of every output whose observed
-    # order p is below 2 (the larger jump where it oscillates), the spoke diameter included
+    # order p is below 2, the spoke diameter included; where the levels oscillate, the
+    # larger jump for the spoke (log-fitted) and 1.25 |d12| (1/3 + q/(1 + q)), q = |d12/d01|,
+    # the h^2 value's error on a geometric alternation, for the others
     import math
 
     from mixwet.wetting.mesh.richardson import _EST_KEYS
@@ -182,8 +184,11 @@ def test_unresolved_stripes_take_every_outputs_observed_order():
     for k in _EST_KEYS:
         a, b, c = r.extra["raw"][k]
         d01, d12 = b - a, c - b
-        if d01 * d12 < 0:
+        if d01 * d12 < 0 and k == "base_diameter_parallel":
             need = max(abs(d01), abs(d12))
+        elif d01 * d12 < 0:
+            q = abs(d12 / d01)
+            need = 1.25 * abs(d12) * (1.0 / 3.0 + q / (1.0 + q))
         else:
             p = math.log2(abs(d01 / d12))
             if p >= 2.0:

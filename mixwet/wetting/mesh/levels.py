@@ -243,7 +243,7 @@ def _one_family(sols, ns, problem):
             sols[n] = solve_level(problem, n, prev, force=True)
 
 
-def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
+def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf, fitted=()):
     """Raise the error estimate where the levels do not converge like h^2 (explicit grooves
     and chemical stripes).
 
@@ -257,9 +257,12 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
     the rings differed by 1.7e-3 (contact area; this estimate: 4.5e-3). From the three levels
     n/2, n, 2n with differences d01 = r_n - r_n/2 and d12 = r_2n - r_n the observed order
     is p = log2(d01 / d12); where it falls below 2 the estimate becomes Roache's
-    three-grid GCI with that order, 1.25 |d12| / (2^p - 1) (p floored at 0.5), and for an
-    oscillating sequence (d01 d12 < 0) the larger difference. The estimate is only ever
-    raised, never lowered.
+    three-grid GCI with that order, 1.25 |d12| / (2^p - 1) (p floored at 0.5). An
+    oscillating sequence (d01 d12 < 0) with ratio q = |d12| / |d01| has, if it goes on
+    alternating geometrically, its limit at r_2n - d12 q / (1 + q), so the h^2 value
+    r_2n + d12 / 3 is off by |d12| (1/3 + q / (1 + q)); the estimate is that times the
+    three-grid safety factor 1.25. Outputs the solver fits with their own law (``fitted``)
+    get the larger difference instead. The estimate is only ever raised, never lowered.
 
     Parameters
     ----------
@@ -279,6 +282,9 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
         1.5: a sequence near the h^2 law (measured p = 1.9 for the apex height of the
         striped benchmark scene, whose extrapolated error was 1e-5) is left to the
         extrapolation, whose error is far below the raw level's that the GCI measures.
+    fitted : tuple of str
+        Outputs whose value is not the h^2 extrapolation (the log-law fits): an oscillating
+        one gets the larger of its two differences.
 
     References
     ----------
@@ -291,6 +297,10 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
     >>> e = observed_order_error(raw, np.zeros(2), ["height", "energy"])
     >>> round(float(e[0] / 1e-3), 6), round(float(e[1] / 1e-3), 6)   # h^2: 1/3 d12; p = 0
     (0.416667, 12.071068)
+    >>> osc = np.array([[1.0], [1.0 + 4e-3], [1.0 + 3e-3]])    # q = 1/4
+    >>> [round(float(observed_order_error(osc, np.zeros(1), ["height"], fitted=f)[0] / 1e-3), 6)
+    ...  for f in ((), ("height",))]
+    [0.666667, 4.0]
     """
     raw = np.asarray(raw, float)
     out = np.array(err_vec, float, copy=True)
@@ -304,8 +314,11 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf):
         a, b = d01[j], d12[j]
         if max(abs(a), abs(b)) <= 1e-12 * scale[j]:
             continue
-        if a * b < 0:
+        if a * b < 0 and k in fitted:
             e = max(abs(a), abs(b))
+        elif a * b < 0:
+            q = abs(b) / abs(a)
+            e = 1.25 * abs(b) * (1.0 / 3.0 + q / (1.0 + q))
         else:
             p = math.log2(abs(a) / abs(b)) if b != 0 else 2.0
             if p >= below:
@@ -456,13 +469,14 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
             coarser=None if coarser is None else (coarser.rings, coarser.richardson_row()))
         if problem.order_check_below is not None:
             # lines pinned at groove or stripe edges: levels need not converge like h^2
-            skip = spoke if coarser is None else four_level_keys(spoke, n1)
+            skip = fitted = spoke if coarser is None else four_level_keys(spoke, n1)
             below = problem.order_check_below
             if problem.resolution_law == "striped" and spoke and extrapolate and coarser is None:
                 err_vec[keys.index(spoke[0])] *= _STRIPE_SPOKE_SHARE
             if _smoothing_unresolved(problem, lv[0]):
                 skip, below = (), 2.0
-            err_vec = observed_order_error(raw, err_vec, keys, skip=skip, below=below)
+            err_vec = observed_order_error(raw, err_vec, keys, skip=skip, below=below,
+                                           fitted=fitted)
         err = estimate(keys, best, err_vec)
         if law == "striped" and not fixed and _line_spacing(lv[0]) > problem.feature_length:
             # the plan's prediction of the line missed: the coarsest level does not resolve
