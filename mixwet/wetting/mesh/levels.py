@@ -467,18 +467,19 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
             [s.richardson_row() for s in lv], ns, extrapolate, spoke,
             calibrated=problem.resolution_law == "flat",
             coarser=None if coarser is None else (coarser.rings, coarser.richardson_row()))
+        unresolved = _smoothing_unresolved(problem, lv[0])
         if problem.order_check_below is not None:
             # lines pinned at groove or stripe edges: levels need not converge like h^2
             skip = fitted = spoke if coarser is None else four_level_keys(spoke, n1)
             below = problem.order_check_below
             if problem.resolution_law == "striped" and spoke and extrapolate and coarser is None:
                 err_vec[keys.index(spoke[0])] *= _STRIPE_SPOKE_SHARE
-            if _smoothing_unresolved(problem, lv[0]):
+            if unresolved:
                 skip, below = (), 2.0
             err_vec = observed_order_error(raw, err_vec, keys, skip=skip, below=below,
                                            fitted=fitted)
         err = estimate(keys, best, err_vec)
-        if law == "striped" and not fixed and _line_spacing(lv[0]) > problem.feature_length:
+        if law == "striped" and not fixed and unresolved:
             # the plan's prediction of the line missed: the coarsest level does not resolve
             # the smoothing, so the 20-ring floor's plan, as for unresolved stripes
             law = "uncalibrated"
