@@ -27,6 +27,7 @@ from .mirror import half_mesh, sector_mesh
 from .newton import DropProblem, minimise
 from .problem import MeshLevel, MeshProblem
 from .richardson import (
+    MIN_RINGS,
     check_asymptotic,
     estimate,
     extrapolate_levels,
@@ -403,7 +404,8 @@ class Extrapolation:
     ``keys`` the output names, ``best`` their extrapolated values, ``raw`` (levels, keys)
     the per-level values, ``error`` the relative error estimate [-]
     (:func:`.richardson.estimate`), ``rings`` the levels' ring counts, ``coarser`` the
-    ring count of the four-level estimate's extra level n1/4 (None: not used).
+    ring count of the four-level estimate's extra level n1/4 (None: not used), ``distrust``
+    why the estimate is not to be trusted on these levels (None: it is).
     """
 
     keys: list
@@ -412,6 +414,7 @@ class Extrapolation:
     error: float
     rings: list
     coarser: int | None = None
+    distrust: str | None = None
 
 
 def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = False,
@@ -497,14 +500,23 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
                                    err, {"scene": scene, "levels": ns})
         n1 = n_new
     check_asymptotic(keys, best, raw, err, ns, scene)
+    distrust = None
+    if fixed and unresolved and n1 < MIN_RINGS and math.isfinite(tol):
+        # measured to fall below the true error on such levels (docs/methods/mesh.md)
+        distrust = (f"requested rings = {n1}: below {MIN_RINGS} rings the error estimate is "
+                    "not trusted where the coarsest level does not resolve the stripe-edge "
+                    f"smoothing (stripe_resolution {_line_spacing(lv[0]) / problem.feature_length:.3g}"
+                    f" > 1); solve with tol alone or rings >= {MIN_RINGS}")
     return [sols[n] for n in ns], Extrapolation(keys, best, raw, err, ns,
-                                                None if coarser is None else coarser.rings)
+                                                None if coarser is None else coarser.rings,
+                                                distrust)
 
 
 def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation,
                 extrapolate: bool, t0: float, tol: float | None = None) -> DropResult:
     """The DropResult (tier "mesh", SI units) of the extrapolated levels; converged if
-    the error estimate meets ``tol`` [-] (None: no tolerance was asked).
+    the error estimate meets ``tol`` [-] (None: no tolerance was asked) and is trusted on
+    these levels (else ``reason`` says why not: ``ex.distrust``).
 
     Lengths scale by L = V^(1/3) [m], areas by L^2, the energy by gamma_lv L^2 [J], the
     pressure by gamma_lv / L [Pa]; angles stay in degrees. ``extra`` holds the per-level
@@ -557,8 +569,8 @@ def mesh_result(problem: MeshProblem, levels: list[MeshLevel], ex: Extrapolation
         contact_area=out["contact_area"] * L * L, height=out["height"] * L,
         lv_area=out["lv_area"] * L * L, volume=out["volume"] * L ** 3,
         contact_angle=0.5 * (apar + aper), energy=out["energy"] * Lg,
-        pressure=out["pressure"] * gamma / L, tier="mesh", reason="requested",
-        converged=bool(tol is None or ex.error <= tol),
+        pressure=out["pressure"] * gamma / L, tier="mesh", reason=ex.distrust or "requested",
+        converged=bool(tol is None or ex.error <= tol) and ex.distrust is None,
         iterations=int(sum(extra["newton_iterations"])), error_estimate=ex.error,
         wall_time=time.perf_counter() - t0, profile=profile, mesh=(fin.X * L, fin.T.copy()),
         base_diameter_parallel=out["base_diameter_parallel"] * L,

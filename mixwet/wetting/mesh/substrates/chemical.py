@@ -25,7 +25,6 @@ from ...result import DropResult
 from ...substrate import Flat, Grooved, Striped
 from ..levels import solve_problem
 from ..problem import MeshProblem
-from ..richardson import MIN_RINGS
 from ..wall import striped_wall, uniform_wall
 
 __all__ = ["chemical_problem", "solve_chemical", "stripe_resolution"]
@@ -128,17 +127,11 @@ def solve_chemical(scene, tol: float | None, delta: float | None = None, *,
     does not resolve the edge smoothing, and the estimate of every output takes its
     observed order (see there). There a ``rings`` below the tol path's 20-ring floor with a
     ``tol`` gives ``converged=False`` whatever the estimate, which was measured to fall
-    below the true error on such levels (docs/methods/mesh.md)."""
+    below the true error on such levels (the level loop decides it, with the estimate:
+    :class:`..levels.Extrapolation`; docs/methods/mesh.md)."""
     r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
                       rings=rings, extrapolate=extrapolate)
     res = stripe_resolution(r)
     if res is None:
         return r
-    r = r.replace(extra=dict(r.extra, stripe_resolution=res))
-    n1 = int(r.extra["levels"][1])
-    if r.converged and tol is not None and rings is not None and res > 1.0 and n1 < MIN_RINGS:
-        return r.replace(converged=False, reason=(
-            f"requested rings = {n1}: below {MIN_RINGS} rings the error estimate is not trusted "
-            f"where the coarsest level does not resolve the stripe-edge smoothing "
-            f"(stripe_resolution {res:.3g} > 1); solve with tol alone or rings >= {MIN_RINGS}"))
-    return r
+    return r.replace(extra=dict(r.extra, stripe_resolution=res))
