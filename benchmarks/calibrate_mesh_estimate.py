@@ -13,14 +13,15 @@ The calibration angles (20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg) differ 
 angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
 
 Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check
-| --striped-grid | --striped-check | --grooved-grid]`` (``--check``: the held-out grid of the
+| --striped-grid | --striped-check | --grooved-grid | --grooved-check]`` (``--check``: the held-out grid of the
 tests' angles and Bond numbers; ``--striped-grid``: striped scenes that neither the tests nor
 the benchmark solve, at fixed rings and along the user's path ``solve_mesh(scene, tol=...)``,
 against a 96-ring solve, about two minutes; ``--striped-check``: the same on a second held-out
 set, STRIPED_CHECK; ``--delta-factor F`` smooths their stripe edges over F times the narrower
 of stripe and gap instead of the default 0.1; ``--grooved-grid``: held-out grooved scenes along
 the user's path, the explicit model against its finest reachable solve and the effective model
-against itself at four times the rings, about five minutes). True errors below MEASURABLE times
+against itself at four times the rings, about five minutes; ``--grooved-check``: the explicit
+model on a second held-out set, GROOVED_EXPLICIT_CHECK). True errors below MEASURABLE times
 the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
 the estimate of every solve of a written table from its raw levels and refits the law of
 richardson.py (``_LAW_A``, ``_LAW_B``) on it
@@ -180,12 +181,14 @@ def _summary(rows, modes):
     for mode in modes:
         got = [r for r in rows if r["mode"] == mode and "ratio" in r]
         q = np.array([r["ratio"] for r in got if r["measurable"]])
-        refused = sum(1 for r in rows if r["mode"] == mode and r["note"])
+        unref = sum(1 for r in rows if r["mode"] == mode and r["note"] == _NO_REFERENCE)
+        refused = sum(1 for r in rows if r["mode"] == mode and r["note"]) - unref
         wall = sum(r["wall"] for r in rows if r["mode"] == mode)
         head = (f"{mode}: {len(got)} answers, {len(q)} measured" + (
             f", true/estimate median {np.median(q):.3f}, max {q.max():.3f}, above 1: "
             f"{int((q > 1).sum())}" if len(q) else ""))
-        print(f"{head}; refused: {refused}; wall time {wall:.1f} s (refused solves included)")
+        print(f"{head}; refused: {refused}" + (f"; without a reference: {unref}" if unref else "")
+              + f"; wall time {wall:.1f} s (refused solves included)")
         for name, keep in (("resolved", lambda x: x <= 1.0), ("not resolved", lambda x: x > 1.0)):
             q = np.array([r["ratio"] for r in got if r["measurable"]
                           and r.get("stripe_resolution") is not None
@@ -193,6 +196,22 @@ def _summary(rows, modes):
             if len(q):
                 print(f"  stripe_resolution {name}: {len(q)} measured, median "
                       f"{np.median(q):.3f}, max {q.max():.3f}, above 1: {int((q > 1).sum())}")
+
+
+_NO_REFERENCE = "no reference reachable"
+
+
+def _first_reachable(solve, tols):
+    """The first of ``solve(tol)`` over ``tols`` that does not raise MixwetError, or None
+    (a scene without a reference is not compared, never against another scene's)."""
+    from mixwet.errors import MixwetError
+
+    for t in tols:
+        try:
+            return solve(t)
+        except MixwetError:
+            continue
+    return None
 
 
 def _compare(row, r, ref, ref_estimate, wall):
@@ -254,6 +273,11 @@ def striped_grid(path, delta_factor=0.1, scenes=STRIPED_GRID):
 # (theta, Bo, pitch [mm], depth / pitch, profile), the explicit model
 GROOVED_EXPLICIT = ((50.0, 0.5, 0.4, 0.08, "sinusoidal"), (75.0, 1.5, 0.6, 0.15, "sinusoidal"),
                     (90.0, 0.2, 0.3, 0.1, "sinusoidal"), (65.0, 1.0, 0.5, 0.08, "rectangular"))
+# a second held-out explicit set (2026-12-24, chosen before any of it was solved; the
+# explicit model's estimate was last changed on the first): more measured answers
+GROOVED_EXPLICIT_CHECK = ((40.0, 0.3, 0.5, 0.1, "sinusoidal"), (60.0, 2.0, 0.8, 0.12, "sinusoidal"),
+                          (80.0, 1.0, 0.25, 0.05, "sinusoidal"),
+                          (55.0, 0.5, 0.6, 0.1, "rectangular"))
 GROOVED_TOLS = (1e-2, 3e-3, 1e-3, 3e-4)
 # the reference: the first of these tolerances the explicit model reaches (tighter ones
 # raise ConvergenceError at the 256-ring cap on some of these scenes)
@@ -265,9 +289,10 @@ EFFECTIVE_THETAS = (40.0, 55.0, 80.0)
 EFFECTIVE_TOLS = (1e-2, 1e-3)
 
 
-def grooved_grid(path):
-    """User-path solves of GROOVED_EXPLICIT (explicit model) and of the seed's drop at
-    EFFECTIVE_THETAS (effective model): one CSV row per solve, as :func:`striped_grid`."""
+def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=True):
+    """User-path solves of ``explicit`` (explicit model; default GROOVED_EXPLICIT) and, with
+    ``effective``, of the seed's drop at EFFECTIVE_THETAS (effective model): one CSV row per
+    solve, as :func:`striped_grid`."""
     from mixwet.bench.stability import grid_scene
     from mixwet.errors import MixwetError
     from mixwet.scenes import scene_from_mixture
@@ -287,27 +312,29 @@ def grooved_grid(path):
                 continue
             wall = time.perf_counter() - t0
             fine = reference(r)
+            if fine is None:
+                rows.append(row | dict(note=_NO_REFERENCE, wall=round(wall, 4),
+                                       levels="/".join(map(str, r.extra["levels"])),
+                                       estimate=r.error_estimate, converged=r.converged))
+                print(model, label, tol, "no reference", flush=True)
+                continue
             rows.append(_compare(row, r, _values(fine), fine.error_estimate, wall)
                         | dict(ref_estimate=fine.error_estimate,
                                ref_levels="/".join(map(str, fine.extra["levels"]))))
             print(model, label, tol, rows[-1]["ratio"], rows[-1]["measurable"], flush=True)
 
     mm = 1e-3
-    for theta, bo, pitch, depth, prof in GROOVED_EXPLICIT:
+    for theta, bo, pitch, depth, prof in explicit:
         kw = {"ridge_width": 0.4 * pitch * mm} if prof == "rectangular" else {}
         sc = grid_scene(theta, bo, 1e-9, Grooved(pitch=pitch * mm, depth=depth * pitch * mm,
                                                  profile=prof, **kw))
-        for t in GROOVED_REF_TOLS:
-            try:
-                ref = solve_mesh(sc, tol=t, grooves="explicit")
-                break
-            except MixwetError:
-                continue
+        ref = _first_reachable(lambda t, sc=sc: solve_mesh(sc, tol=t, grooves="explicit"),
+                               GROOVED_REF_TOLS)
         run(f"{prof} theta {theta:g} Bo {bo:g} pitch {pitch:g} mm depth/pitch {depth:g}", sc,
             GROOVED_TOLS, "explicit", lambda r, ref=ref: ref)
     m = scene_from_mixture("methanol-ethanol", 0.5, 298.15, "grooved-polycarbonate",
                            volume=9e-9)
-    for theta in EFFECTIVE_THETAS:
+    for theta in EFFECTIVE_THETAS if effective else ():
         sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=theta,
                    density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
         run(f"seed drop theta {theta:g}", sc, EFFECTIVE_TOLS, "effective",
@@ -333,6 +360,9 @@ def main(argv=None):
         return
     if "--grooved-grid" in argv:
         grooved_grid(path)
+        return
+    if "--grooved-check" in argv:
+        grooved_grid(path, GROOVED_EXPLICIT_CHECK, effective=False)
         return
     rows = []
     if "--striped" in argv:

@@ -265,3 +265,18 @@ def test_calibration_counts_only_errors_the_reference_can_measure(capsys):
     out = capsys.readouterr().out
     assert "2 answers, 1 measured, true/estimate median 0.500, max 0.500" in out
     assert "refused: 1" in out
+
+
+def test_a_scene_without_a_reachable_reference_gets_none():
+    # the grooved grid once compared a scene whose references all failed with the previous
+    # scene's reference (true/estimate 71-756 on a held-out rectangular groove)
+    from benchmarks.calibrate_mesh_estimate import _first_reachable
+    from mixwet.errors import ConvergenceError
+
+    def solve(tol):
+        if tol < 1e-3:
+            raise ConvergenceError("at the ring cap", 3, tol)
+        return tol
+
+    assert _first_reachable(solve, (1e-5, 1e-4)) is None
+    assert _first_reachable(solve, (1e-5, 3e-3, 1e-2)) == 3e-3
