@@ -262,10 +262,8 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf, fitted=())
     oscillating sequence (d01 d12 < 0) with ratio q = |d12| / |d01| has, if it goes on
     alternating geometrically, its limit at r_2n - d12 q / (1 + q), so the h^2 value
     r_2n + d12 / 3 is off by |d12| (1/3 + q / (1 + q)); the estimate is that times the
-    three-grid safety factor 1.25, and it replaces the solver's (whose GCI of the
-    extrapolated values and last-change floor assume a monotone sequence; on a held-out
-    explicit sinusoid, theta 40 deg at 10/20/40 rings, the pressure's was 15x its true error). Outputs the solver fits with their own law
-    (``fitted``) get the larger difference instead. Every other estimate is only raised.
+    three-grid safety factor 1.25. Outputs the solver fits with their own law (``fitted``)
+    get the larger difference instead. The estimate is only ever raised, never lowered.
 
     Parameters
     ----------
@@ -304,8 +302,6 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf, fitted=())
     >>> [round(float(observed_order_error(osc, np.zeros(1), ["height"], fitted=f)[0] / 1e-3), 6)
     ...  for f in ((), ("height",))]
     [0.666667, 4.0]
-    >>> round(float(observed_order_error(osc, np.full(1, 3e-3), ["height"])[0] / 1e-3), 6)
-    0.666667
     """
     raw = np.asarray(raw, float)
     out = np.array(err_vec, float, copy=True)
@@ -322,10 +318,8 @@ def observed_order_error(raw, err_vec, keys, skip=(), below=math.inf, fitted=())
         if a * b < 0 and k in fitted:
             e = max(abs(a), abs(b))
         elif a * b < 0:
-            # the h^2 GCI and the last-change floor assume a monotone sequence: replaced
             q = abs(b) / abs(a)
-            out[j] = 1.25 * abs(b) * (1.0 / 3.0 + q / (1.0 + q))
-            continue
+            e = 1.25 * abs(b) * (1.0 / 3.0 + q / (1.0 + q))
         else:
             p = math.log2(abs(a) / abs(b)) if b != 0 else 2.0
             if p >= below:
