@@ -13,7 +13,8 @@ The calibration angles (20, 40, 50, 70, 80, 100, 110, 130, 140, 150 deg) differ 
 angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
 
 Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check
-| --striped-grid | --striped-check | --grooved-grid | --grooved-check]`` (``--check``: the held-out grid of the
+| --striped-grid | --striped-check | --striped-high | --grooved-grid | --grooved-check |
+--grooved-high]`` (``--check``: the held-out grid of the
 tests' angles and Bond numbers; ``--striped-grid``: striped scenes that neither the tests nor
 the benchmark solve, at fixed rings and along the user's path ``solve_mesh(scene, tol=...)``,
 against a 96-ring solve, about two minutes; ``--striped-check``: the same on a second held-out
@@ -21,7 +22,8 @@ set, STRIPED_CHECK; ``--delta-factor F`` smooths their stripe edges over F times
 of stripe and gap instead of the default 0.1; ``--grooved-grid``: held-out grooved scenes along
 the user's path, the explicit model against its finest reachable solve and the effective model
 against itself at four times the rings, about five minutes; ``--grooved-check``: the explicit
-model on a second held-out set, GROOVED_EXPLICIT_CHECK). True errors below MEASURABLE times
+model on a second held-out set, GROOVED_EXPLICIT_CHECK; ``--striped-high`` and
+``--grooved-high``: held-out stripes and explicit grooves at 100-135 deg). True errors below MEASURABLE times
 the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
 the estimate of every solve of a written table from its raw levels and refits the law of
 richardson.py (``_LAW_A``, ``_LAW_B``) on it
@@ -62,6 +64,10 @@ STRIPED_CHECK = ((50.0, (2.2, 0.9, 40.0), 0.5), (75.0, (2.8, 1.0, 55.0), 0.0),
                  (60.0, (1.6, 0.6, 50.0), 1.5), (90.0, (2.4, 1.1, 70.0), 0.0),
                  (35.0, (1.9, 0.8, 45.0), 0.0), (70.0, (3.2, 1.5, 85.0), 1.0),
                  (100.0, (2.6, 1.2, 90.0), 0.0), (45.0, (1.4, 0.5, 30.0), 3.0))
+# held-out high angles (2026-12-24, chosen before any was solved): the sets above stop at
+# 100 deg, where the ring meshes turn circumference-adapted
+STRIPED_HIGH = ((115.0, (2.5, 0.8, 95.0), 0.0), (125.0, (3.0, 1.0, 105.0), 1.0),
+                (135.0, (2.0, 0.8, 120.0), 0.0), (110.0, (1.6, 0.6, 130.0), 2.0))
 STRIPED_RINGS = (8, 12, 16, 20, 24, 28, 32, 40, 48, 64)
 STRIPED_TOLS = (1e-3, 1e-4, 3e-5, 1e-5)
 STRIPED_REF_RINGS = 96
@@ -278,6 +284,8 @@ GROOVED_EXPLICIT = ((50.0, 0.5, 0.4, 0.08, "sinusoidal"), (75.0, 1.5, 0.6, 0.15,
 GROOVED_EXPLICIT_CHECK = ((40.0, 0.3, 0.5, 0.1, "sinusoidal"), (60.0, 2.0, 0.8, 0.12, "sinusoidal"),
                           (80.0, 1.0, 0.25, 0.05, "sinusoidal"),
                           (55.0, 0.5, 0.6, 0.1, "rectangular"))
+GROOVED_HIGH = ((100.0, 0.5, 0.5, 0.08, "sinusoidal"), (115.0, 1.0, 0.6, 0.1, "sinusoidal"),
+                (125.0, 0.3, 0.4, 0.06, "sinusoidal"), (105.0, 1.0, 0.5, 0.08, "rectangular"))
 GROOVED_TOLS = (1e-2, 3e-3, 1e-3, 3e-4)
 # the reference: the first of these tolerances the explicit model reaches (tighter ones
 # raise ConvergenceError at the 256-ring cap on some of these scenes)
@@ -354,15 +362,18 @@ def main(argv=None):
     if "--fit" in argv:
         fit(path)
         return
-    if "--striped-grid" in argv or "--striped-check" in argv:
+    if "--striped-grid" in argv or "--striped-check" in argv or "--striped-high" in argv:
         factor = float(argv[argv.index("--delta-factor") + 1]) if "--delta-factor" in argv else 0.1
-        striped_grid(path, factor, STRIPED_CHECK if "--striped-check" in argv else STRIPED_GRID)
+        scenes = (STRIPED_CHECK if "--striped-check" in argv else
+                  STRIPED_HIGH if "--striped-high" in argv else STRIPED_GRID)
+        striped_grid(path, factor, scenes)
         return
     if "--grooved-grid" in argv:
         grooved_grid(path)
         return
-    if "--grooved-check" in argv:
-        grooved_grid(path, GROOVED_EXPLICIT_CHECK, effective=False)
+    if "--grooved-check" in argv or "--grooved-high" in argv:
+        grooved_grid(path, GROOVED_EXPLICIT_CHECK if "--grooved-check" in argv else GROOVED_HIGH,
+                     effective=False)
         return
     rows = []
     if "--striped" in argv:
