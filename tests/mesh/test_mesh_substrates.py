@@ -215,6 +215,21 @@ def test_explicit_shallow_grooves_are_flat():
     assert r.energy == pytest.approx(f.energy, rel=1e-4)
 
 
+def test_explicit_grooves_newton_stops_at_the_tols_gradient():
+    # a held-out high-angle groove drop (benchmarks/calibrate_mesh_estimate.py GROOVED_HIGH:
+    # 1 uL water-like, theta 125 deg, Bo 0.3, pitch 0.4 mm, depth/pitch 0.06) at tol 1e-3:
+    # with Newton to 1e-10 its 104-ring level (26,229 vertices) stalled at 5.2e-10, the
+    # line search no longer resolving the energy's change, and the solve raised
+    # ConvergenceError; Newton to newton_gtol(tol) = 1e-6 solves it (36/72/144 rings,
+    # measured at 0.14 of its estimate against a 58/116/232-ring solve)
+    from mixwet.bench.stability import grid_scene
+
+    sc = grid_scene(125.0, 0.3, 1e-9, Grooved(pitch=0.4e-3, depth=0.024e-3))
+    r = solve_mesh(sc, tol=1e-3, grooves="explicit")
+    assert r.converged and r.error_estimate <= 1e-3
+    assert max(r.extra["residuals"]) <= 1e-6
+
+
 def test_explicit_and_effective_agree_along_the_grooves():
     # Where both apply (base radius ~10 pitches: the explicit model's upper end, the effective
     # model's lower end): the ends of the footprint slide along the grooves, so both give

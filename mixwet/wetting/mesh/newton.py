@@ -691,9 +691,8 @@ _USE_LDL = True
 
 
 def newton_gtol(tol: float | None) -> float:
-    """Newton's stopping gradient [-] for a solve to ``tol`` [-] on a flat or striped
-    substrate or in the effective groove model: 1e-3 tol, within 1e-10 (also without a tol)
-    and 1e-6.
+    """Newton's stopping gradient [-] for a solve to ``tol`` [-] (every substrate model):
+    1e-3 tol, within 1e-10 (also without a tol) and 1e-6.
 
     Measured against fully converged levels (gtol 1e-12; flat 30 deg Bo 5, 60 deg, 120 deg
     Bo 1 and the striped benchmark scene at 8 and 16 rings): the outputs differ by at most
@@ -702,7 +701,11 @@ def newton_gtol(tol: float | None) -> float:
     already negligible residual. In the effective groove model (the grooved methanol-water
     main job, 14 compositions at tol 1e-2, gtol 1e-6 against 1e-10) the outputs moved by at
     most 2.7e-8 relative and the estimates by 6e-6 of themselves, with the same band edges
-    and regimes, and Newton's time per drop fell by 10-20 %.
+    and regimes, and Newton's time per drop fell by 10-20 %. On explicit grooves (the three
+    held-out sets of benchmarks/calibrate_mesh_estimate.py, 45 tol-path answers at 1e-2 to
+    3e-4) the levels stayed the same, the estimates moved by at most 6e-4 of themselves and
+    the true errors by at most 3e-8, and a 125 deg drop whose 104-ring level stalled at
+    5.2e-10 under gtol 1e-10 now solves.
 
     Examples
     --------

@@ -41,11 +41,11 @@ def solve_grooved(scene, tol: float | None, grooves: str = "auto", *, rings: int
     the effective model answers and ``extra["explicit_failure"]`` says why. Options as
     :func:`solve_mesh` (``tol`` None with ``rings``: no tolerance asked; the effective
     model still judges its band edge against 1e-4); ``band_start`` goes to the effective model.
-    ``gtol`` None: 1e-10 for the explicit model and without a ``tol``, else the effective
-    model's own default.
+    ``gtol`` None: :func:`newton_gtol` of ``tol`` for the explicit model (1e-10 without a
+    ``tol``), else the effective model's own default.
     """
     tol_eff = _DEFAULT_TOL if tol is None else tol
-    kw = dict(rings=rings, extrapolate=extrapolate, gtol=1e-10 if gtol is None else gtol,
+    kw = dict(rings=rings, extrapolate=extrapolate, gtol=newton_gtol(tol) if gtol is None else gtol,
               maxiter=maxiter)
     # no tol asked (rings given): Newton to 1e-10, as on flat and striped substrates
     kw_eff = dict(kw, start=band_start, gtol=gtol if tol is not None else kw["gtol"])
@@ -99,9 +99,8 @@ def solve_mesh(scene, tol: float | None = None, *, rings: int | None = None, ext
         a ridge flank rises (and the Cassie stripe edges), default 0.4 min(ridge, gap).
     gtol : float, optional
         Relative projected-gradient norm that counts as the discrete minimum [-]. Default
-        on flat and striped substrates and in the effective groove model :func:`newton_gtol`
-        of ``tol`` (1e-3 tol within 1e-10..1e-6; the effective model's of its floored tol),
-        on explicit grooves 1e-10.
+        :func:`newton_gtol` of ``tol`` (1e-3 tol within 1e-10..1e-6; the effective groove
+        model's of its floored tol).
     maxiter : int
         Newton iterations per resolution.
     grooves : {"auto", "explicit", "effective"}
