@@ -21,7 +21,7 @@ against a 96-ring solve, about two minutes; ``--striped-check``: the same on a s
 set, STRIPED_CHECK; ``--delta-factor F`` smooths their stripe edges over F times the narrower
 of stripe and gap instead of the default 0.1; ``--grooved-grid``: held-out grooved scenes along
 the user's path, the explicit model against its finest reachable solve and the effective model
-against itself at four times the rings, about five minutes; ``--grooved-check``: the explicit
+against itself with every band on 96/192/384 rings, about eight minutes; ``--grooved-check``: the explicit
 model on a second held-out set, GROOVED_EXPLICIT_CHECK; ``--striped-high`` and
 ``--grooved-high``: held-out stripes and explicit grooves at 100-135 deg). True errors below MEASURABLE times
 the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
@@ -292,9 +292,11 @@ GROOVED_TOLS = (1e-2, 3e-3, 1e-3, 3e-4)
 GROOVED_REF_TOLS = (1e-5, 3e-5, 1e-4, 3e-4)
 # the effective model: the seed's 9 uL drop of methanol + ethanol (x = 0.5, 298.15 K) on
 # grooved-polycarbonate at Young angles the stability grid does not solve (it has 45, 70
-# and 90 deg), against the same model at four times the answer's middle ring count
+# and 90 deg), against the same model with every band on 96/192/384 rings (four times the
+# answers' at most 128 left the references' estimates as large as the changes)
 EFFECTIVE_THETAS = (40.0, 55.0, 80.0)
 EFFECTIVE_TOLS = (1e-2, 1e-3)
+EFFECTIVE_REF_RINGS = 192
 
 
 def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=True):
@@ -345,9 +347,8 @@ def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=True):
     for theta in EFFECTIVE_THETAS if effective else ():
         sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=theta,
                    density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
-        run(f"seed drop theta {theta:g}", sc, EFFECTIVE_TOLS, "effective",
-            lambda r, sc=sc: solve_mesh(sc, tol=1e-3, grooves="effective",
-                                        rings=min(4 * int(r.extra["levels"][1]), 128)))
+        ref = solve_mesh(sc, tol=1e-3, grooves="effective", rings=EFFECTIVE_REF_RINGS)
+        run(f"seed drop theta {theta:g}", sc, EFFECTIVE_TOLS, "effective", lambda r, ref=ref: ref)
     _write(path, rows, ["model", "scene", "ref_estimate", "ref_levels", "mode", "value",
                         "levels", "estimate", "true", "worst", "ratio", "measurable",
                         "converged", "wall", "note"])
