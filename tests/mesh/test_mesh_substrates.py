@@ -220,8 +220,8 @@ def test_explicit_grooves_newton_stops_at_the_tols_gradient():
     # 1 uL water-like, theta 125 deg, Bo 0.3, pitch 0.4 mm, depth/pitch 0.06) at tol 1e-3:
     # with Newton to 1e-10 its 104-ring level (26,229 vertices) stalled at 5.2e-10, the
     # line search no longer resolving the energy's change, and the solve raised
-    # ConvergenceError; Newton to newton_gtol(tol) = 1e-6 solves it (36/72/144 rings,
-    # measured at 0.14 of its estimate against a 58/116/232-ring solve)
+    # ConvergenceError; Newton to newton_gtol(tol) = 1e-6 solves it (36/72/144 rings; its
+    # change to a 58/116/232-ring solve, 0.14 of its estimate, is within that solve's own)
     from mixwet.bench.stability import grid_scene
 
     sc = grid_scene(125.0, 0.3, 1e-9, Grooved(pitch=0.4e-3, depth=0.024e-3))
