@@ -14,7 +14,7 @@ angles the tests check (30, 60, 90, 120 deg), so the tests are held-out data.
 
 Run: ``PYTHONPATH=. python benchmarks/calibrate_mesh_estimate.py [out.csv] [--striped | --check
 | --striped-grid | --striped-check | --striped-high | --grooved-grid | --grooved-check |
---grooved-high]`` (``--check``: the held-out grid of the
+--grooved-high | --effective-check]`` (``--check``: the held-out grid of the
 tests' angles and Bond numbers; ``--striped-grid``: striped scenes that neither the tests nor
 the benchmark solve, at fixed rings and along the user's path ``solve_mesh(scene, tol=...)``,
 against a 96-ring solve, about two minutes; ``--striped-check``: the same on a second held-out
@@ -23,7 +23,8 @@ of stripe and gap instead of the default 0.1; ``--grooved-grid``: held-out groov
 the user's path, the explicit model against its finest reachable solve and the effective model
 against itself with every band on 96/192/384 rings, about eight minutes; ``--grooved-check``: the explicit
 model on a second held-out set, GROOVED_EXPLICIT_CHECK; ``--striped-high`` and
-``--grooved-high``: held-out stripes and explicit grooves at 100-135 deg). True errors below MEASURABLE times
+``--grooved-high``: held-out stripes and explicit grooves at 100-135 deg;
+``--effective-check``: the effective model on a second held-out set, EFFECTIVE_CHECK). True errors below MEASURABLE times
 the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
 the estimate of every solve of a written table from its raw levels and refits the law of
 richardson.py (``_LAW_A``, ``_LAW_B``) on it
@@ -295,14 +296,19 @@ GROOVED_REF_TOLS = (1e-5, 3e-5, 1e-4, 3e-4)
 # and 90 deg), against the same model with every band on 96/192/384 rings (four times the
 # answers' at most 128 left the references' estimates as large as the changes)
 EFFECTIVE_THETAS = (40.0, 55.0, 80.0)
+EFFECTIVE_SCENES = tuple((0.5, 9e-9, t) for t in EFFECTIVE_THETAS)   # (x, V [m^3], theta)
+# a second held-out effective set (2026-12-24, chosen before any was solved): other
+# compositions and volumes of methanol + ethanol on grooved-polycarbonate
+EFFECTIVE_CHECK = ((0.2, 9e-9, 48.0), (0.8, 6e-9, 62.0), (0.5, 12e-9, 72.0))
 EFFECTIVE_TOLS = (1e-2, 1e-3)
 EFFECTIVE_REF_RINGS = 192
 
 
-def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=True):
-    """User-path solves of ``explicit`` (explicit model; default GROOVED_EXPLICIT) and, with
-    ``effective``, of the seed's drop at EFFECTIVE_THETAS (effective model): one CSV row per
-    solve, as :func:`striped_grid`."""
+def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=EFFECTIVE_SCENES):
+    """User-path solves of ``explicit`` (explicit model; default GROOVED_EXPLICIT) and of
+    ``effective`` ((x, V, theta) drops of methanol + ethanol on grooved-polycarbonate,
+    effective model; default the seed's drop at EFFECTIVE_THETAS): one CSV row per solve, as
+    :func:`striped_grid`."""
     from mixwet.bench.stability import grid_scene
     from mixwet.errors import MixwetError
     from mixwet.scenes import scene_from_mixture
@@ -342,13 +348,15 @@ def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=True):
                                GROOVED_REF_TOLS)
         run(f"{prof} theta {theta:g} Bo {bo:g} pitch {pitch:g} mm depth/pitch {depth:g}", sc,
             GROOVED_TOLS, "explicit", lambda r, ref=ref: ref)
-    m = scene_from_mixture("methanol-ethanol", 0.5, 298.15, "grooved-polycarbonate",
-                           volume=9e-9)
-    for theta in EFFECTIVE_THETAS if effective else ():
-        sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=theta,
+    for x, vol, theta in effective:
+        m = scene_from_mixture("methanol-ethanol", x, 298.15, "grooved-polycarbonate",
+                               volume=vol)
+        sc = Scene(volume=vol, surface_tension=float(m.surface_tension), contact_angle=theta,
                    density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
         ref = solve_mesh(sc, tol=1e-3, grooves="effective", rings=EFFECTIVE_REF_RINGS)
-        run(f"seed drop theta {theta:g}", sc, EFFECTIVE_TOLS, "effective", lambda r, ref=ref: ref)
+        label = (f"seed drop theta {theta:g}" if (x, vol) == (0.5, 9e-9) else
+                 f"x {x:g} V {vol * 1e9:g} uL theta {theta:g}")
+        run(label, sc, EFFECTIVE_TOLS, "effective", lambda r, ref=ref: ref)
     _write(path, rows, ["model", "scene", "ref_estimate", "ref_levels", "mode", "value",
                         "levels", "estimate", "true", "worst", "ratio", "measurable",
                         "converged", "wall", "note"])
@@ -374,7 +382,10 @@ def main(argv=None):
         return
     if "--grooved-check" in argv or "--grooved-high" in argv:
         grooved_grid(path, GROOVED_EXPLICIT_CHECK if "--grooved-check" in argv else GROOVED_HIGH,
-                     effective=False)
+                     effective=())
+        return
+    if "--effective-check" in argv:
+        grooved_grid(path, (), effective=EFFECTIVE_CHECK)
         return
     rows = []
     if "--striped" in argv:
