@@ -285,6 +285,7 @@ GROOVED_EXPLICIT = ((50.0, 0.5, 0.4, 0.08, "sinusoidal"), (75.0, 1.5, 0.6, 0.15,
 GROOVED_EXPLICIT_CHECK = ((40.0, 0.3, 0.5, 0.1, "sinusoidal"), (60.0, 2.0, 0.8, 0.12, "sinusoidal"),
                           (80.0, 1.0, 0.25, 0.05, "sinusoidal"),
                           (55.0, 0.5, 0.6, 0.1, "rectangular"))
+# held-out explicit grooves at high angles (2026-12-24, chosen with STRIPED_HIGH)
 GROOVED_HIGH = ((100.0, 0.5, 0.5, 0.08, "sinusoidal"), (115.0, 1.0, 0.6, 0.1, "sinusoidal"),
                 (125.0, 0.3, 0.4, 0.06, "sinusoidal"), (105.0, 1.0, 0.5, 0.08, "rectangular"))
 GROOVED_TOLS = (1e-2, 3e-3, 1e-3, 3e-4)

@@ -132,6 +132,4 @@ def solve_chemical(scene, tol: float | None, delta: float | None = None, *,
     r = solve_problem(chemical_problem(scene, delta, gtol=gtol, maxiter=maxiter), tol,
                       rings=rings, extrapolate=extrapolate)
     res = stripe_resolution(r)
-    if res is None:
-        return r
-    return r.replace(extra=dict(r.extra, stripe_resolution=res))
+    return r if res is None else r.replace(extra=dict(r.extra, stripe_resolution=res))
