@@ -230,3 +230,71 @@ def test_coarse_walk_brackets_the_root_without_the_wide_steps(monkeypatch):
     assert r.extra["pinning"] == "Gibbs limit"
     assert probes[:2] == pytest.approx([1.05, 0.7], rel=1e-12) and len(probes) <= 5
     assert all(p > 0.42 for p in probes)
+
+
+def _edge_solve(th, raw, n1, mesh):
+    """A band solve at one edge as _refined_level_set reads it: angle across [deg], its raw
+    levels, the middle ring count and the mesh estimate."""
+    from types import SimpleNamespace as NS
+
+    return th, NS(error_estimate=mesh, extra={"levels": [n1 // 2, n1, 2 * n1],
+                                              "raw": {"contact_angle_perpendicular": raw}})
+
+
+def test_edge_refinement_where_tol_is_out_of_reach_follows_the_default_tol():
+    """Numbers of measured edge stages (mixwet 2026-12-24, methanol + ethanol x = 0.5, 9 uL on
+    grooved-polycarbonate, theta_Y 80 deg: 10/20/40 rings, angle error 2.58 deg, 21 edges
+    of 1.53e-3, estimate 0.032; on 20/40/80 rings it measured 7.7e-3). The rule is the one of
+    _refined_level_set: meet tol, or bring an estimate above the default tol within it."""
+    lim = 129.95
+    # angles 0.125 deg apart, raw levels whose last change (1.5 deg) and first-order halving
+    # put the doubled set's angle error at 0.94 deg, 8 edges: 0.0123 predicted
+    hi = _edge_solve(129.875, [126.0, 128.0, 129.5], 20, 1.4e-4)
+    lo = _edge_solve(130.0, [126.1, 128.1, 129.6], 20, 1.4e-4)
+    band = {"estimate": 0.032, "per_edge": 1.53e-3}
+    pred = 1.4e-4 / 4 + 8 * 1.53e-3
+    assert effective._refined_level_set(hi, lo, lim, band, pred * 1.01) == 40   # meets tol
+    assert effective._refined_level_set(hi, lo, lim, band, pred * 0.99) is None
+    # out of reach of tol 1e-3, and 0.0123 is not within the default: not tried
+    assert pred > effective._EDGE_REACH
+    assert effective._refined_level_set(hi, lo, lim, band, 1e-3) is None
+    # a last change of 1 deg: 5 edges, 7.7e-3 predicted, within the default tol, which
+    # would search it again, so tol 1e-3 does too
+    hi = _edge_solve(129.875, [126.0, 128.5, 129.5], 20, 1.4e-4)
+    lo = _edge_solve(130.0, [126.1, 128.6, 129.6], 20, 1.4e-4)
+    assert effective._refined_level_set(hi, lo, lim, band, 1e-2) == 40
+    assert effective._refined_level_set(hi, lo, lim, band, 1e-3) == 40
+    # an estimate within the default already (9e-3; the default stops there) is left as it
+    # is where tol is out of reach, and refined where tol is not (8e-3)
+    assert effective._refined_level_set(hi, lo, lim, dict(band, estimate=9e-3), 1e-3) is None
+    assert effective._refined_level_set(hi, lo, lim, dict(band, estimate=9e-3), 8e-3) == 40
+    # a first level set at 30 rings goes to 40, the finest of the edge decision (a last
+    # change of 0.75 deg: 0.70 deg, 6 edges, 9.2e-3 predicted); 40 stays
+    hi30 = _edge_solve(129.875, [126.0, 128.75, 129.5], 30, 1.4e-4)
+    lo30 = _edge_solve(130.0, [126.1, 128.85, 129.6], 30, 1.4e-4)
+    assert effective._refined_level_set(hi30, lo30, lim, band, 1e-3) == 40
+    hi40 = _edge_solve(129.875, [126.0, 128.5, 129.5], 40, 1.4e-4)
+    lo40 = _edge_solve(130.0, [126.1, 128.6, 129.6], 40, 1.4e-4)
+    assert effective._refined_level_set(hi40, lo40, lim, band, 1e-3) is None
+    # within tol already: nothing to refine
+    assert effective._refined_level_set(hi, lo, lim, band, 0.05) is None
+
+
+# ~4 s on the 2-core machine (the drop at two tolerances)
+@pytest.mark.slow
+def test_a_tighter_tol_does_not_stop_on_a_coarser_edge():
+    """The seed's drop at 80 deg (methanol + ethanol x = 0.5, 9 uL, grooved-polycarbonate):
+    at tol 1e-2 its edge is searched again on 20/40/80 rings (estimate 7.7e-3, measured
+    2026-12-24); at tol 1e-3, out of reach, it stopped on 10/20/40 rings with 0.032 before
+    the edge refinement also followed the default tol's."""
+    from mixwet.scenes import scene_from_mixture
+
+    m = scene_from_mixture("methanol-ethanol", 0.5, 298.15, "grooved-polycarbonate",
+                           volume=9e-9)
+    sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=80.0,
+               density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
+    loose = effective.solve_grooved_effective(sc, 1e-2)
+    tight = effective.solve_grooved_effective(sc, 1e-3)
+    assert loose.converged and not tight.converged
+    assert [s[0] for s in tight.extra["edge_stages"]] == [effective.COARSE_STAGE, 0, 40]
+    assert tight.error_estimate <= loose.error_estimate

@@ -667,8 +667,9 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
                   (0, j, edges[j][0] - edges[j - 1][0])]
         # the angle across converges more slowly than the outputs (O(h), and pre-asymptotic
         # while the mesh does not resolve the pinning step): where the edge is uncertain by
-        # more than tol allows and one doubling of the rings is predicted to bring it within
-        # tol, the edge is searched again on the doubled level set, from this edge
+        # more than tol allows and a doubling of the rings is predicted to bring it within
+        # tol (or within the default tol, :func:`_refined_level_set`), the edge is searched
+        # again on the doubled level set, from this edge
         while rings is None:
             n_next = _refined_level_set(edges[j], edges[j - 1], lim, band, tol_asked, falling)
             if n_next is None:
@@ -837,38 +838,43 @@ def _crossing_span(solved, lim) -> int:
 # finest middle ring count of the edge decision's level sets (their finest level: 2 x this;
 # a 160-ring level costs minutes: measured 231 s for one refined stage that then failed)
 _EDGE_MAX_RINGS = 40
+# the grooved default tol (mixwet.analysis.deviations): where a finer level set cannot reach a
+# tighter tol, the edge is still searched again where the default would search it, an
+# estimate above this predicted to come within it
+_EDGE_REACH = 1e-2
 
 
 def _refined_level_set(at_hi, at_lo, lim, band, tol, slope=None) -> int | None:
     """Middle ring count of the level set on which to search the pinning edge again, or None.
 
     The edge estimate ``band`` (:func:`band_edge_error`) plus the mesh estimate of the edge's
-    solve misses ``tol`` [-]: the rings are doubled if, under the raw angle's first order
-    (the finest level difference d12 halves, the angle error of :func:`_angle_error` becomes
-    1.25 |d12| / 2) and the outputs' h^2 (the mesh estimate / 4), the doubled set is
-    predicted to meet ``tol``; never beyond a middle ring count of _EDGE_MAX_RINGS. A
-    prediction only decides whether to try: the answer's estimate is the one measured on the
-    doubled set.
+    solve misses ``tol`` [-]: the rings are doubled (or raised to _EDGE_MAX_RINGS, the
+    finest middle ring count of the edge decision, where doubling would pass it) if, under
+    the raw angle's first order (the finest level difference d12 falls by the ring ratio q,
+    the angle error of :func:`_angle_error` becomes 1.25 |d12| / q) and the outputs' h^2
+    (the mesh estimate / q^2), the finer set is predicted to meet ``tol``, or to bring an
+    estimate above _EDGE_REACH, the grooved default tol, within it: so a tighter tol than
+    the default never stops on the coarser edge stage the default refines. A prediction
+    only decides whether to try: the answer's estimate is the one measured on the finer set.
     """
     (th_hi, r_hi), (th_lo, r_lo) = at_hi, at_lo
     mesh = float(r_hi.error_estimate)
     if mesh + band["estimate"] <= tol:
         return None
     n1 = int(r_hi.extra["levels"][1])
-    if 2 * n1 > _EDGE_MAX_RINGS or len(r_hi.extra["levels"]) < 3:
+    n_next = min(2 * n1, _EDGE_MAX_RINGS)
+    if n_next <= n1 or len(r_hi.extra["levels"]) < 3 or th_lo <= th_hi:
         return None
+    q = n_next / n1
     e_next = 0.0
     for r in (r_hi, r_lo):
         a = np.asarray(r.extra["raw"]["contact_angle_perpendicular"], float)
-        e_next = max(e_next, 1.25 * abs(a[-1] - a[-2]) / 2.0)
-    if th_lo <= th_hi:
-        return None
+        e_next = max(e_next, 1.25 * abs(a[-1] - a[-2]) / q)
     k = _uncertain_edges(th_hi, th_lo, e_next, e_next, lim, slope)
-    if mesh / 4.0 + k * band["per_edge"] > tol:
-        return None
-    return 2 * n1
-
-
+    pred = mesh / q ** 2 + k * band["per_edge"]
+    if pred <= tol or pred <= _EDGE_REACH < mesh + band["estimate"]:
+        return n_next
+    return None
 
 
 # the first step of an edge search at most this many edges: a refined stage's answer lay
