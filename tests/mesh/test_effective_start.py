@@ -74,8 +74,8 @@ def test_band_start_reads_only_searched_bands():
 
 
 def test_a_coarse_probe_tries_one_start_and_a_band_solve_all(monkeypatch):
-    """A narrow band's solve tries four stretches and, with gravity, both start profiles
-    before it fails; a coarse probe (retry=False) only the first of each, since the probe
+    """A narrow band's solve tries five stretches (the last a_W / b) and, with gravity, both
+    start profiles before it fails; a coarse probe (retry=False) only the first of each, since the probe
     walk moves a failed probe instead."""
     from mixwet.errors import ConvergenceError
     from mixwet.wetting.mesh import levels
@@ -89,13 +89,15 @@ def test_a_coarse_probe_tries_one_start_and_a_band_solve_all(monkeypatch):
     monkeypatch.setattr(levels, "solve_levels", failing)
     sc = _scene(77.0, 0.064)
     a_w = 2.2e-3   # a 9 uL drop's base radius scale [m]; the forced failures do not use it
-    for retry, n in ((True, 8), (False, 1)):
+    for retry, n in ((True, 10), (False, 1)):
         tried.clear()
         with pytest.raises(ConvergenceError):
             effective._solve_band(sc, 1e-3, 0.3 * a_w, a_w, rings=16, extrapolate=False,
                                   retry=retry)
         assert len(tried) == n
         assert tried[0][0] == pytest.approx(effective.start_stretch_for_band(0.3 * a_w, a_w))
+        if retry:
+            assert tried[-1][0] == pytest.approx(1 / 0.3)
     assert len({k for _, k in tried}) == 1
 
 
@@ -298,3 +300,40 @@ def test_a_tighter_tol_does_not_stop_on_a_coarser_edge():
     assert loose.converged and not tight.converged
     assert [s[0] for s in tight.extra["edge_stages"]] == [effective.COARSE_STAGE, 0, 40]
     assert tight.error_estimate <= loose.error_estimate
+
+
+# ~6 s on the 2-core machine (two drops; the first tries four starts that fail)
+@pytest.mark.slow
+def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
+    """Methanol + ethanol x = 0.3, 9 uL on grooved-polycarbonate (roughness 1.25: wicking
+    below 36.87 deg): at theta_Y 38 deg every start up to the round one failed (mixwet
+    2026-12-24: ConvergenceError, 60 Newton iterations at residual 0.064) and the solve raised;
+    the stretch a_W / b starts near the solved aspect, 2.56. At 39 deg the earlier starts
+    already solve (aspect 2.05), so its answer is the one they give."""
+    import math
+
+    from mixwet.scenes import scene_from_mixture
+    from mixwet.wetting.mesh.build import cap_radius
+
+    def scene(theta):
+        m = scene_from_mixture("methanol-ethanol", 0.3, 298.15, "grooved-polycarbonate",
+                               volume=9e-9)
+        return Scene(volume=9e-9, surface_tension=float(m.surface_tension),
+                     contact_angle=theta, density=float(m.density), gravity=float(m.gravity),
+                     substrate=m.substrate)
+
+    r38, r39 = (effective.solve_grooved_effective(scene(t), TOL) for t in (38.0, 39.0))
+    for r in (r38, r39):
+        assert r.extra["pinning"].startswith("as-deposited")
+        assert r.converged and r.error_estimate <= TOL
+    aspect = [r.base_diameter_parallel / r.base_diameter_perpendicular for r in (r38, r39)]
+    # nearer the wicking angle the drop runs further along the grooves
+    assert aspect[0] > aspect[1] > 1.0
+
+    def wide_stretch(r):   # a_W / b of the drop's band
+        th_w = r.extra["wenzel_angle_deg"]
+        a_w = cap_radius(9e-9, th_w) * math.sin(math.radians(th_w))
+        return a_w / r.extra["band_half_width_m"]
+
+    assert r38.extra["start_stretch"] == pytest.approx(wide_stretch(r38), rel=1e-12)
+    assert r39.extra["start_stretch"] < wide_stretch(r39)

@@ -226,8 +226,8 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
                 retry=True, first=None, bank=None):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
     from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`) when it
-    is narrow; if one start fails, stretches 8 % lower and higher and then the round start
-    are tried before the ConvergenceError is passed on. ``retry=False``: the first start
+    is narrow; if one start fails, stretches 8 % lower and higher, the round start and the
+    stretch a_W / b are tried before the ConvergenceError is passed on. ``retry=False``: the first start
     only (the coarse probes, which move a probe that fails instead). ``first``: the middle
     ring count of the first try of a solve to tol (:func:`_solve_band_to_tol`). ``bank``
     (a list of (b, {rings: level}) of the bands solved before): the unseeded levels start
@@ -235,8 +235,13 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
     a = start_stretch_for_band(b, a_w)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
-    # neighbouring stretches first, then the round start
+    # neighbouring stretches first, then the round start; last the stretch a_W / b, whose
+    # start aspect (a_W / b)^2 is about the solved one of wide bands near the wicking angle
+    # (an as-deposited 9 uL drop at theta_Y 37-38 deg, a_W / b 1.6-2.3: aspect 2.6-6.3,
+    # where every other start failed)
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
+    if a * a > 1.0 + 1e-12:
+        starts.append(a * a)
     if not retry:
         starts = starts[:1]
     near = None if bank is None else _near_levels(bank, b)
