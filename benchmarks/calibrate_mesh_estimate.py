@@ -24,7 +24,8 @@ the user's path, the explicit model against its finest reachable solve and the e
 against itself with every band on 96/192/384 rings, about eight minutes; ``--grooved-check``: the explicit
 model on a second held-out set, GROOVED_EXPLICIT_CHECK; ``--striped-high`` and
 ``--grooved-high``: held-out stripes and explicit grooves at 100-135 deg;
-``--effective-check``: the effective model on a second held-out set, EFFECTIVE_CHECK). True errors below MEASURABLE times
+``--effective-check``: the effective model on a second held-out set, EFFECTIVE_CHECK;
+``--deposited-check``: as-deposited effective drops, DEPOSITED_CHECK). True errors below MEASURABLE times
 the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
 the estimate of every solve of a written table from its raw levels and refits the law of
 richardson.py (``_LAW_A``, ``_LAW_B``) on it
@@ -303,9 +304,16 @@ EFFECTIVE_SCENES = tuple((0.5, 9e-9, t) for t in EFFECTIVE_THETAS)   # (x, V [m^
 EFFECTIVE_CHECK = ((0.2, 9e-9, 48.0), (0.8, 6e-9, 62.0), (0.5, 12e-9, 72.0))
 EFFECTIVE_TOLS = (1e-2, 1e-3)
 EFFECTIVE_REF_RINGS = 192
+# a held-out set of as-deposited drops (2026-12-24, chosen before any was solved, after the
+# as-deposited band's start stretch became a_W / b): methanol + ethanol on
+# grooved-polycarbonate between the wicking angle (36.87 deg) and the Gibbs regime (~51 deg),
+# at tol 1e-4 too (tol 1e-2 and 1e-3 both stop at the 10/20/40 floor there)
+DEPOSITED_CHECK = ((0.2, 6e-9, 38.5), (0.8, 12e-9, 44.0), (0.6, 9e-9, 47.0), (0.1, 9e-9, 41.0))
+DEPOSITED_TOLS = (1e-2, 1e-3, 1e-4)
 
 
-def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=EFFECTIVE_SCENES):
+def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=EFFECTIVE_SCENES,
+                 effective_tols=EFFECTIVE_TOLS):
     """User-path solves of ``explicit`` (explicit model; default GROOVED_EXPLICIT) and of
     ``effective`` ((x, V, theta) drops of methanol + ethanol on grooved-polycarbonate,
     effective model; default the seed's drop at EFFECTIVE_THETAS): one CSV row per solve, as
@@ -357,7 +365,7 @@ def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=EFFECTIVE_SCENES):
         ref = solve_mesh(sc, tol=1e-3, grooves="effective", rings=EFFECTIVE_REF_RINGS)
         label = (f"seed drop theta {theta:g}" if (x, vol) == (0.5, 9e-9) else
                  f"x {x:g} V {vol * 1e9:g} uL theta {theta:g}")
-        run(label, sc, EFFECTIVE_TOLS, "effective", lambda r, ref=ref: ref)
+        run(label, sc, effective_tols, "effective", lambda r, ref=ref: ref)
     _write(path, rows, ["model", "scene", "ref_estimate", "ref_levels", "mode", "value",
                         "levels", "estimate", "true", "worst", "ratio", "measurable",
                         "converged", "wall", "note"])
@@ -387,6 +395,9 @@ def main(argv=None):
         return
     if "--effective-check" in argv:
         grooved_grid(path, (), effective=EFFECTIVE_CHECK)
+        return
+    if "--deposited-check" in argv:
+        grooved_grid(path, (), effective=DEPOSITED_CHECK, effective_tols=DEPOSITED_TOLS)
         return
     rows = []
     if "--striped" in argv:

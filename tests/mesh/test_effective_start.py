@@ -302,14 +302,15 @@ def test_a_tighter_tol_does_not_stop_on_a_coarser_edge():
     assert tight.error_estimate <= loose.error_estimate
 
 
-# ~6 s on the 2-core machine (two drops; the first tries four starts that fail)
+# ~2 s on the 2-core machine (two drops)
 @pytest.mark.slow
 def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
     """Methanol + ethanol x = 0.3, 9 uL on grooved-polycarbonate (roughness 1.25: wicking
-    below 36.87 deg): at theta_Y 38 deg every start up to the round one failed (mixwet
-    2026-12-24: ConvergenceError, 60 Newton iterations at residual 0.064) and the solve raised;
-    the stretch a_W / b starts near the solved aspect, 2.56. At 39 deg the earlier starts
-    already solve (aspect 2.05), so its answer is the one they give."""
+    below 36.87 deg), as deposited: at theta_Y 38 deg every start of the (a_W / b)^(1/2)
+    family failed (mixwet 2026-12-24: ConvergenceError, 60 Newton steps at residual 0.064)
+    and the solve raised. The solved aspects, 2.56 at 38 deg and 2.05 at 39, are about
+    (a_W / b)^2, where the stretch a_W / b starts; the round start and the other family
+    are the retries."""
     import math
 
     from mixwet.scenes import scene_from_mixture
@@ -326,14 +327,15 @@ def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
     for r in (r38, r39):
         assert r.extra["pinning"].startswith("as-deposited")
         assert r.converged and r.error_estimate <= TOL
-    aspect = [r.base_diameter_parallel / r.base_diameter_perpendicular for r in (r38, r39)]
-    # nearer the wicking angle the drop runs further along the grooves
-    assert aspect[0] > aspect[1] > 1.0
-
-    def wide_stretch(r):   # a_W / b of the drop's band
         th_w = r.extra["wenzel_angle_deg"]
-        a_w = cap_radius(9e-9, th_w) * math.sin(math.radians(th_w))
-        return a_w / r.extra["band_half_width_m"]
-
-    assert r38.extra["start_stretch"] == pytest.approx(wide_stretch(r38), rel=1e-12)
-    assert r39.extra["start_stretch"] < wide_stretch(r39)
+        q = cap_radius(9e-9, th_w) * math.sin(math.radians(th_w)) / r.extra["band_half_width_m"]
+        assert r.extra["start_stretch"] == pytest.approx(q, rel=1e-12)
+        assert r.extra["start_stretch"] == pytest.approx(
+            effective.start_stretch_for_band(r.extra["band_half_width_m"], q * r.extra[
+                "band_half_width_m"], deposited=True), rel=1e-12)
+        # the solved aspect within 25 % of the start's, (a_W / b)^2 (measured 0.1 and 2.4 %;
+        # 21 % at 37 deg, where the drop is a rivulet)
+        aspect = r.base_diameter_parallel / r.base_diameter_perpendicular
+        assert abs(aspect / q ** 2 - 1) < 0.25
+    # nearer the wicking angle the drop runs further along the grooves
+    assert r38.aspect_ratio > r39.aspect_ratio > 1.0

@@ -146,6 +146,11 @@ def band_wall(scene, b, L):
 # start stretch = (a_W / b)^(1/2): semi-axes a_W sqrt(a_W / b) along and b across, i.e. the
 # Wenzel cap squeezed into the band at its own volume (a chosen start, not a fitted one)
 _STRETCH_P = 0.5
+# as deposited (the band the Young cap's width, the line along the grooves at the Wenzel
+# angle) the solved aspect is about (a_W / b)^2 (exponent 1.9-2.0 at theta_Y 38-48 deg,
+# methanol + ethanol on grooved-polycarbonate; Gibbs-pinned bands 1.4-1.7): the stretch
+# a_W / b starts at it
+_DEPOSITED_STRETCH_P = 1.0
 
 
 def rivulet_limit_deg(theta_w: float) -> float | None:
@@ -193,9 +198,10 @@ def rivulet_limit_deg(theta_w: float) -> float | None:
     return math.degrees(0.5 * (lo + hi))
 
 
-def start_stretch_for_band(b: float, a_w: float) -> float:
-    """Start-mesh stretch [-] for a band of half-width b [m] and Wenzel-cap base radius a_w [m]."""
-    return max(1.0, a_w / b) ** _STRETCH_P
+def start_stretch_for_band(b: float, a_w: float, deposited: bool = False) -> float:
+    """Start-mesh stretch [-] for a band of half-width b [m] and Wenzel-cap base radius a_w [m]
+    (``deposited``: the as-deposited band, whose drop runs further along the grooves)."""
+    return max(1.0, a_w / b) ** (_DEPOSITED_STRETCH_P if deposited else _STRETCH_P)
 
 
 def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
@@ -223,25 +229,24 @@ def band_problem(scene, b: float, stretch: float = 1.0, *, gtol: float = 1e-10,
 
 
 def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10, maxiter=60,
-                retry=True, first=None, bank=None):
+                retry=True, first=None, bank=None, deposited=False):
     """One mesh solve in the band |y| <= b: from the round Wenzel cap when the band is wide,
     from an elliptic start mesh (``stretch`` of :func:`..build.build_from_profile`) when it
     is narrow; if one start fails, stretches 8 % lower and higher, the round start and the
-    stretch a_W / b are tried before the ConvergenceError is passed on. ``retry=False``: the first start
+    other family's stretch (``deposited``'s or not, :func:`start_stretch_for_band`) are tried
+    before the ConvergenceError is passed on. ``retry=False``: the first start
     only (the coarse probes, which move a probe that fails instead). ``first``: the middle
     ring count of the first try of a solve to tol (:func:`_solve_band_to_tol`). ``bank``
     (a list of (b, {rings: level}) of the bands solved before): the unseeded levels start
     from the nearest one's (:func:`_near_levels`), and this band's levels are added."""
-    a = start_stretch_for_band(b, a_w)
+    a = start_stretch_for_band(b, a_w, deposited)
     # which start a narrow band's solve survives is erratic (measured at b = 0.347 a_W: the
     # stretch 1.697 failed with 92 inverted triangles on 10 rings, 1.6, 1.7 and 1.8 solved):
-    # neighbouring stretches first, then the round start; last the stretch a_W / b, whose
-    # start aspect (a_W / b)^2 is about the solved one of wide bands near the wicking angle
-    # (an as-deposited 9 uL drop at theta_Y 37-38 deg, a_W / b 1.6-2.3: aspect 2.6-6.3,
-    # where every other start failed)
+    # neighbouring stretches first, then the round start, last the other family's stretch
     starts = [a, max(1.0, 0.92 * a), 1.08 * a, 1.0] if a > 1.05 else [1.0]
-    if a * a > 1.0 + 1e-12:
-        starts.append(a * a)
+    other = start_stretch_for_band(b, a_w, not deposited)
+    if other > 1.0 + 1e-12 and other not in starts:
+        starts.append(other)
     if not retry:
         starts = starts[:1]
     near = None if bank is None else _near_levels(bank, b)
@@ -253,7 +258,8 @@ def _solve_band(scene, tol, b, a_w, *, rings=None, extrapolate=True, gtol=1e-10,
                 r = solve_problem(pb, tol, rings=rings, extrapolate=extrapolate,
                                   other_start=retry, known=known, near=near)
             else:
-                r = _solve_band_to_tol(pb, tol, extrapolate, first, near, known)
+                r = _solve_band_to_tol(pb, tol, extrapolate, first, near, known,
+                                       bounded=not deposited)
         except ConvergenceError:
             if i == len(starts) - 1:
                 raise
@@ -287,7 +293,8 @@ def _near_levels(bank, b):
     return near
 
 
-def _solve_band_to_tol(pb, tol, extrapolate, first=None, near=None, known=None):
+def _solve_band_to_tol(pb, tol, extrapolate, first=None, near=None, known=None,
+                       bounded=True):
     """A band solve refined to ``tol`` [-] by the level loop only when one doubling of the
     rings under the h^2 law (the error / 4, the law :func:`..richardson.next_rings` plans
     with) can reach it from the first level set; else the first level set, whose estimate
@@ -300,14 +307,16 @@ def _solve_band_to_tol(pb, tol, extrapolate, first=None, near=None, known=None):
     grooved-polycarbonate, gamma 0.022 N/m, theta_Y 52.66 deg, tol 1e-2: estimates 0.21 on
     10-40 rings, 0.075 on 20-80): the level loop would refine them up to MAX_RINGS, minutes
     per level, once per start and edge retry. The grooved main job's band (54.76 deg)
-    refines from 0.035 to 0.0055 in one doubling."""
+    refines from 0.035 to 0.0055 in one doubling. ``bounded=False`` (the as-deposited band,
+    the model's only solve there, wide and converging as h^2: estimates 1.3e-3 to 5.3e-5 on
+    n1 = 10 to 40 for the seed's drop at 40 deg) refines to tol wherever the level loop can."""
     n1 = first_rings(tol, None, extrapolate)
     planned = first_rings(tol, None, extrapolate, pb)
     if first is not None and first > n1:
         n1 = planned = int(first)
     known = {} if known is None else known
     r = solve_problem(pb, tol, rings=n1, extrapolate=extrapolate, known=known, near=near)
-    if float(r.error_estimate) <= tol or float(r.error_estimate) > 4.0 * tol:
+    if float(r.error_estimate) <= tol or (bounded and float(r.error_estimate) > 4.0 * tol):
         return r
     # the refining solve takes the levels solved already where it starts from the same n1
     if planned != n1:
@@ -704,7 +713,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         stages = []
         refinement = "none (as deposited)" if deposited else "none (band does not bind)"
         b = edge_positions(sub, b_star)
-        r = _solve_band(scene, tol, b, a_w, **options)
+        r = _solve_band(scene, tol, b, a_w, **options, deposited=deposited)
         band = {"angle_error_deg": _angle_error(r), "uncertain_edges": 0,
                 "per_edge": 0.0, "estimate": 0.0}
     quantum = 0.5 * sub.pitch / (2 * b)
