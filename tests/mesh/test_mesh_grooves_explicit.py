@@ -283,3 +283,35 @@ def test_two_hundred_grooves_wide():
     _valid(r)
     assert r.extra["grooves"] == "explicit" and r.extra["line_factor"] > 6
     assert r.error_estimate <= 1e-2
+
+
+# ~10 s on the 2-core machine
+@pytest.mark.slow
+def test_a_refinement_whose_new_level_fails_takes_the_doubling(monkeypatch):
+    """The held-out high-angle rectangular ridges of benchmarks/calibrate_mesh_estimate.py
+    (GROOVED_HIGH: theta 105 deg, Bo 1, pitch 0.5 mm, depth/pitch 0.08, ridges 0.4 pitch) at
+    tol 1e-3: 10/20/40 rings miss tol, the planned 27 rings fail (Newton's remeshed budget:
+    residual 4e-5 after 30 steps; 21, 23 and 25 rings fail too) and the solve raised
+    ConvergenceError (mixwet 2026-12-24), while tol 3e-3 and 3e-4 solved. The level loop
+    now takes the doubling of the last level set instead of the failed plan."""
+    from mixwet.wetting.mesh import levels
+
+    failed = []
+    inner = levels.solve_level
+
+    def watched(problem, n, *a, **kw):
+        try:
+            return inner(problem, n, *a, **kw)
+        except ConvergenceError:
+            failed.append(n)
+            raise
+
+    monkeypatch.setattr(levels, "solve_level", watched)
+    mm = 1e-3
+    sc = _scene(105.0, 1.0, 1e-9, Grooved(pitch=0.5 * mm, depth=0.04 * mm, profile="rectangular",
+                                           ridge_width=0.2 * mm))
+    r = solve_mesh(sc, tol=1e-3, grooves="explicit")
+    assert failed                       # the plan's level did fail
+    assert r.converged and r.error_estimate <= 1e-3
+    n1 = r.extra["levels"][1]
+    assert n1 % 20 == 0 and n1 >= 40    # a doubling of the 10/20/40 set (then on)

@@ -447,19 +447,30 @@ def solve_levels(problem: MeshProblem, tol: float, n1: int, *, fixed: bool = Fal
         law = "uncalibrated"
     while True:
         ns = [max(2, n1 // 2), n1, 2 * n1] if extrapolate else [max(2, n1 // 2), n1]
-        for i, n in enumerate(ns):
-            if n not in sols:
-                # seeds from levels of >= 6 rings only: coarser interpolants are rougher
-                # than the cap itself (measured: Newton needs more steps from them)
-                prev = [sols[k] for k in ns[max(0, i - 2):i] if k >= 6]
-                coarse = None
-                if on_surface:   # the next coarser solved level
-                    coarse = max((sols[k] for k in sols if k < n), key=lambda lv: lv.rings,
-                                 default=None)
-                nb = None
-                if near is not None and not prev:
-                    nb = near(n) if callable(near) else near.get(n)
-                sols[n] = solve_level(problem, n, prev, coarse=coarse, near=nb)
+        try:
+            for i, n in enumerate(ns):
+                if n not in sols:
+                    # seeds from levels of >= 6 rings only: coarser interpolants are rougher
+                    # than the cap itself (measured: Newton needs more steps from them)
+                    prev = [sols[k] for k in ns[max(0, i - 2):i] if k >= 6]
+                    coarse = None
+                    if on_surface:   # the next coarser solved level
+                        coarse = max((sols[k] for k in sols if k < n),
+                                     key=lambda lv: lv.rings, default=None)
+                    nb = None
+                    if near is not None and not prev:
+                        nb = near(n) if callable(near) else near.get(n)
+                    sols[n] = solve_level(problem, n, prev, coarse=coarse, near=nb)
+        except ConvergenceError:
+            # a refinement's new level failed: the doubling of the last level set instead,
+            # whose levels n1 and 2 n1 are solved already (which ring counts fail is
+            # erratic: rectangular ridges at theta 105 deg failed on 20-25 rings, the planned
+            # 27 among them, and solved on 40 and 80)
+            last = tried[-1][0] if tried else None
+            if last is None or n1 == 2 * last or 4 * last > MAX_RINGS:
+                raise
+            n1 = 2 * last
+            continue
         if not on_surface:
             _one_family(sols, ns, problem)
         lv = [sols[n] for n in ns]
