@@ -339,3 +339,20 @@ def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
         assert abs(aspect / q ** 2 - 1) < 0.25
     # nearer the wicking angle the drop runs further along the grooves
     assert r38.aspect_ratio > r39.aspect_ratio > 1.0
+
+
+# ~8 s on the 2-core machine (every start fails)
+@pytest.mark.slow
+def test_a_drop_just_above_the_wicking_angle_says_why_it_fails():
+    """Methanol + ethanol x = 0.3, 9 uL on grooved-polycarbonate at theta_Y 36.9 deg, 0.03 deg
+    above the wicking angle acos(1 / 1.25) = 36.87 deg: the as-deposited rivulet (aspect
+    about (a_W / b)^2) is out of every start's reach (measured 2026-12-24); the error says so."""
+    from mixwet.errors import ConvergenceError
+    from mixwet.scenes import scene_from_mixture
+
+    m = scene_from_mixture("methanol-ethanol", 0.3, 298.15, "grooved-polycarbonate",
+                           volume=9e-9)
+    sc = Scene(volume=9e-9, surface_tension=float(m.surface_tension), contact_angle=36.9,
+               density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
+    with pytest.raises(ConvergenceError, match=r"wicking angle 36\.87 deg.*rivulet"):
+        effective.solve_grooved_effective(sc, TOL)

@@ -713,7 +713,21 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
         stages = []
         refinement = "none (as deposited)" if deposited else "none (band does not bind)"
         b = edge_positions(sub, b_star)
-        r = _solve_band(scene, tol, b, a_w, **options, deposited=deposited)
+        try:
+            r = _solve_band(scene, tol, b, a_w, **options, deposited=deposited)
+        except ConvergenceError as e:
+            if not deposited:
+                raise
+            # the line runs along the grooves at the Wenzel angle: near the wicking angle
+            # the drop is a rivulet of aspect ~(a_W / b)^2 beyond the ring mesh's reach
+            wick = math.degrees(math.acos(1.0 / sub.roughness))
+            raise ConvergenceError(
+                f"effective groove model: the as-deposited drop (theta_Y "
+                f"{float(scene.contact_angle):.4g} deg, {float(scene.contact_angle) - wick:.3g}"
+                f" deg above the wicking angle {wick:.4g} deg; Wenzel angle {th_w:.3g} deg) "
+                f"runs along the grooves into a rivulet of aspect about {(a_w / b) ** 2:.3g}, "
+                f"which no start reached ({e})", e.iterations, e.residual,
+                dict(e.state, scene=scene)) from e
         band = {"angle_error_deg": _angle_error(r), "uncertain_edges": 0,
                 "per_edge": 0.0, "estimate": 0.0}
     quantum = 0.5 * sub.pitch / (2 * b)
