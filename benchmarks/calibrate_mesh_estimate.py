@@ -25,7 +25,9 @@ against itself with every band on 96/192/384 rings, about eight minutes; ``--gro
 model on a second held-out set, GROOVED_EXPLICIT_CHECK; ``--striped-high`` and
 ``--grooved-high``: held-out stripes and explicit grooves at 100-135 deg;
 ``--effective-check``: the effective model on a second held-out set, EFFECTIVE_CHECK;
-``--deposited-check``: as-deposited effective drops, DEPOSITED_CHECK). True errors below MEASURABLE times
+``--deposited-check``: as-deposited effective drops, DEPOSITED_CHECK; ``--deposited-bands``:
+band solves at a fixed half-width from both start stretches, BAND_DEPOSITED and BAND_GIBBS,
+about six minutes). True errors below MEASURABLE times
 the reference's own estimate are not counted as measured. ``... table.csv --fit`` recomputes
 the estimate of every solve of a written table from its raw levels and refits the law of
 richardson.py (``_LAW_A``, ``_LAW_B``) on it
@@ -374,6 +376,67 @@ def grooved_grid(path, explicit=GROOVED_EXPLICIT, effective=EFFECTIVE_SCENES,
         _summary([r for r in rows if r["model"] == model], ("tol",))
 
 
+# band solves at a fixed half-width (the study behind the as-deposited start stretch a_W / b,
+# docs/methods/mesh.md): as-deposited and Gibbs-pinned drops of methanol + ethanol on
+# grooved-polycarbonate, (x, V [m^3], theta)
+BAND_DEPOSITED = ((0.5, 9e-9, 40.0), (0.7, 9e-9, 45.0), (0.5, 5e-9, 42.0), (0.9, 9e-9, 50.0))
+BAND_GIBBS = ((0.4, 9e-9, 58.0), (0.6, 9e-9, 65.0), (0.9, 7e-9, 75.0), (0.5, 9e-9, 90.0))
+BAND_RINGS = (20, 28, 40)
+
+
+def band_grid(path, scenes=BAND_DEPOSITED + BAND_GIBBS):
+    """Band solves at the half-width of each drop's user-path answer (tol 1e-2) on
+    BAND_RINGS, started from both stretch families ((a_W / b)^(1/2) and a_W / b; Gibbs-pinned
+    bands the first only), against the band on 96/192/384 rings: one CSV row per solve."""
+    import math
+
+    from mixwet.scenes import scene_from_mixture
+    from mixwet.wetting.mesh.build import cap_radius
+    from mixwet.wetting.mesh.levels import solve_problem
+    from mixwet.wetting.mesh.newton import newton_gtol
+    from mixwet.wetting.mesh.substrates import effective as eff
+
+    rows = []
+    for x, vol, theta in scenes:
+        m = scene_from_mixture("methanol-ethanol", x, 298.15, "grooved-polycarbonate",
+                               volume=vol)
+        sc = Scene(volume=vol, surface_tension=float(m.surface_tension), contact_angle=theta,
+                   density=float(m.density), gravity=float(m.gravity), substrate=m.substrate)
+        u = solve_mesh(sc, tol=1e-2, grooves="effective")
+        dep = u.extra["pinning"].startswith("as-deposited")
+        b = float(u.extra["band_half_width_m"])
+        th_w = math.degrees(math.acos(eff._wenzel_cos(sc)))
+        a_w = cap_radius(vol, th_w) * math.sin(math.radians(th_w))
+        ref = eff._solve_band(sc, 1e-3, b, a_w, rings=EFFECTIVE_REF_RINGS, deposited=dep,
+                              gtol=newton_gtol(1e-4))
+        label = f"x {x:g} V {vol * 1e9:g} uL theta {theta:g}"
+        for family in ((False, True) if dep else (False,)):
+            st = eff.start_stretch_for_band(b, a_w, family)
+            for n1 in BAND_RINGS:
+                t = time.perf_counter()
+                r = solve_problem(eff.band_problem(sc, b, st, gtol=newton_gtol(1e-3)), 1e-3,
+                                  rings=n1)
+                row = dict(model="band", scene=label, mode="deposited" if dep else "Gibbs",
+                           family="a_W / b" if family else "(a_W / b)^(1/2)",
+                           value=f"stretch {st:.4g} n1 {n1}",
+                           newton=sum(r.extra["newton_iterations"]))
+                rows.append(_compare(row, r, _values(ref), ref.error_estimate,
+                                     time.perf_counter() - t)
+                            | dict(ref_estimate=ref.error_estimate))
+                print(label, rows[-1]["mode"], rows[-1]["value"], rows[-1]["ratio"],
+                      rows[-1]["measurable"], flush=True)
+    _write(path, rows, ["model", "scene", "mode", "family", "value", "levels", "estimate",
+                        "true", "worst", "ratio", "measurable", "newton", "ref_estimate",
+                        "wall"])
+    for mode, fam in (("deposited", "(a_W / b)^(1/2)"), ("deposited", "a_W / b"),
+                      ("Gibbs", "(a_W / b)^(1/2)")):
+        sel = [r for r in rows if r["mode"] == mode and r["family"] == fam]
+        ratios = sorted(r["ratio"] for r in sel if r["measurable"])
+        print(f"{mode} bands, stretch {fam}: {len(sel)} solves, {len(ratios)} measured, "
+              "true/estimate " + (f"{ratios[0]:.3f}-{ratios[-1]:.3f}" if ratios else "-")
+              + f", Newton steps {sum(r['newton'] for r in sel)}")
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     path = next((a for a in argv if a.endswith(".csv")), "speed_grid.csv")
@@ -395,6 +458,9 @@ def main(argv=None):
         return
     if "--effective-check" in argv:
         grooved_grid(path, (), effective=EFFECTIVE_CHECK)
+        return
+    if "--deposited-bands" in argv:
+        band_grid(path)
         return
     if "--deposited-check" in argv:
         grooved_grid(path, (), effective=DEPOSITED_CHECK, effective_tols=DEPOSITED_TOLS)
