@@ -270,8 +270,13 @@ def _options(kw) -> dict:
     o["surface"] = choice("surface", o["surface"], ["smooth", "grooved"])
     o["method"] = choice("method", o["method"], METHODS)
     o["footprint"] = choice("footprint", o["footprint"], FOOTPRINT_ROUTES)
-    if o["tol"] is None:  # the mesh tier's grooved model costs seconds per drop at 1e-2
-        o["tol"] = 1e-2 if o["surface"] == "grooved" else 1e-6
+    if o["tol"] is None and o["surface"] == "grooved":
+        # imported here only: the mesh tier costs ~70 ms of import that smooth runs skip
+        from ..wetting.mesh.substrates.effective import GROOVED_DEFAULT_TOL
+
+        o["tol"] = GROOVED_DEFAULT_TOL
+    elif o["tol"] is None:
+        o["tol"] = 1e-6
     o["tol"] = float(in_range("tol", o["tol"], 0, 1, lo_open=True, hi_open=True))
     if o["surface"] == "grooved" and o["footprint"] == "cap":
         raise InputError("footprint", "cap", "'consistent' on surface='grooved' (the zero-gravity "

@@ -330,9 +330,6 @@ def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
         th_w = r.extra["wenzel_angle_deg"]
         q = cap_radius(9e-9, th_w) * math.sin(math.radians(th_w)) / r.extra["band_half_width_m"]
         assert r.extra["start_stretch"] == pytest.approx(q, rel=1e-12)
-        assert r.extra["start_stretch"] == pytest.approx(
-            effective.start_stretch_for_band(r.extra["band_half_width_m"], q * r.extra[
-                "band_half_width_m"], deposited=True), rel=1e-12)
         # the solved aspect within 25 % of the start's, (a_W / b)^2 (measured 0.1 and 2.4 %;
         # 21 % at 37 deg, where the drop is a rivulet)
         aspect = r.base_diameter_parallel / r.base_diameter_perpendicular

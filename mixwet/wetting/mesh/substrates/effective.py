@@ -64,7 +64,7 @@ from ..wall import striped_wall
 
 __all__ = ["BandStart", "COARSE_STAGE", "groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
            "wicks", "wicking_result", "rivulet_limit_deg", "start_stretch_for_band", "band_wall",
-           "band_problem"]
+           "band_problem", "GROOVED_DEFAULT_TOL"]
 
 _BARRIER = 0.999      # w / gamma outside the band: acos(-0.999) = 177.4 deg holds the line
 _LIMIT_CAP = 175.0
@@ -866,10 +866,12 @@ def _crossing_span(solved, lim) -> int:
 # finest middle ring count of the edge decision's level sets (their finest level: 2 x this;
 # a 160-ring level costs minutes: measured 231 s for one refined stage that then failed)
 _EDGE_MAX_RINGS = 40
-# the grooved default tol (mixwet.analysis.deviations): where a finer level set cannot reach a
-# tighter tol, the edge is still searched again where the default would search it, an
-# estimate above this predicted to come within it
-_EDGE_REACH = 1e-2
+# the default tol of the grooved deviations pipeline (mixwet.analysis.deviations: seconds per
+# drop at it)
+GROOVED_DEFAULT_TOL = 1e-2
+# where a finer level set cannot reach a tighter tol, the edge is still searched again where
+# the default would search it, an estimate above this predicted to come within it
+_EDGE_REACH = GROOVED_DEFAULT_TOL
 
 
 def _refined_level_set(at_hi, at_lo, lim, band, tol, slope=None) -> int | None:
