@@ -11,21 +11,25 @@ the dispatcher, so it sits above the tiers; no tier imports it.
 
 Method (each forward solve is a mesh solve costing seconds, so few are used):
 
-1. Start: the area-equivalent diameter read on the flat material (axisymmetric inverse,
-   milliseconds) gives an apparent angle theta_a, mapped to theta_Y by Wenzel's
-   cos theta_a = r cos theta_Y (grooves of roughness r) or Cassie's area-weighted cosines
-   (stripes).
-2. Slopes: two forward solves ``PROBE_STEP`` apart give s_i = dO_i/dtheta for the
-   observables O_i (D_par, D_perp, contact area), widened while no given observable
-   changes by more than twice its resolution sigma_i over the span.
+1. Start: the footprint read on the flat material (:func:`_reading`: the axisymmetric
+   inverse of the area-equivalent diameter and of D_par, tens of milliseconds) gives an
+   apparent angle theta_a, mapped to theta_Y by Wenzel's cos theta_a = r cos theta_Y
+   (grooves of roughness r) or Cassie's area-weighted cosines (stripes).
+2. Slopes: the second forward solve lies where the reading, corrected by its own error at
+   the first (the reading of the first solve's footprint), puts the answer: theta_2 =
+   theta_1 + R(O^meas) - R(O(theta_1)), at least ``PROBE_MIN`` and at most ``PROBE_MAX``
+   from theta_1 (the reading's bias varies slowly with theta_Y: on the seed's grooved grid
+   theta_2 fell within 0.06 deg of the answer from starts 0.6 deg away). The two give
+   s_i = dO_i/dtheta for the observables O_i (D_par, D_perp, contact area), widened while
+   no given observable changes by more than twice its resolution sigma_i over the span.
 3. One residual, with the slopes held fixed,
 
        c(theta) = sum_i s_i (O_i(theta) - O_i^meas) / sigma_i^2,
 
    the Gauss-Newton normal equation of the weighted least-squares fit of one theta_Y to the
    given observables (with one observable, its root). c increases with theta wherever each
-   O_i is monotone; it is bracketed by secant steps from the start (1.3x the predicted
-   distance, at most 4x the last step) and solved by Brent's method
+   O_i is monotone; it is bracketed by secant steps from the two (1.3x the predicted
+   distance, at least the xtol below, at most 4x the last step) and solved by Brent's method
    (:func:`scipy.optimize.brentq`) to ``xtol`` = a third of the angle error the forward
    solves cause, by their tolerance or by the resolution sigma_i of the bracket's two solves
    (below) where that is larger (at least 1e-4 deg). The slopes are then replaced by local secants at
@@ -72,10 +76,11 @@ from .scene import STANDARD_GRAVITY, Scene
 from .substrate import Grooved, Striped
 
 __all__ = ["patterned_angle_from_footprint", "PatternedFootprintResult", "theta_domain",
-           "THETA_RANGE_PATTERNED", "PROBE_STEP", "regime_of"]
+           "THETA_RANGE_PATTERNED", "PROBE_MIN", "PROBE_MAX", "regime_of"]
 
 THETA_RANGE_PATTERNED = (5.0, 120.0)  # [deg]
-PROBE_STEP = 3.0                      # [deg], first slope probe
+PROBE_MIN = 0.25                      # [deg], least distance of the first slope probe
+PROBE_MAX = 10.0                      # [deg], largest distance of the first slope probe
 _WICK_MARGIN = 1.0                    # [deg] above the wicking bound acos(1/r)
 _END_RESOLUTION = 1.0                 # [deg] to which a range end the mesh cannot reach is found
 _NEIGHBOUR = 0.5                      # [deg] offset of the substitute for a failed forward solve
@@ -423,9 +428,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     def sig2(s, k):
         return s.sigma[k] ** 2 + unc.get(k, 0.0) ** 2
 
-    # 1. start from the flat material's reading of the area-equivalent diameter
+    # 1. start from the flat material's reading of the footprint
+    read_meas = _reading(meas, sub, V, gamma, rho, g, lo, hi)
     if theta_start is None:
-        th = _start(meas, sub, V, gamma, rho, g, lo, hi)
+        th = min(max(read_meas, lo + 1.0), hi - 1.0)
     else:
         th = float(in_range("theta_start", theta_start, lo, hi, unit="deg"))
     # 2. slopes over a span where some given observable moves by more than its resolution
@@ -441,8 +447,13 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         raise ConvergenceError("patterned inverse: no forward solve at the start angles "
                                f"{', '.join(f'{t:.4g}' for t in failed)} deg", len(failed),
                                float("nan"), {"samples": _rows(cache)})
-    step = PROBE_STEP if th + PROBE_STEP <= hi else -PROBE_STEP
-    b = _solve_near(F, th + step, lo, hi, failed) or F(th - step)
+    # the second solve where the reading puts the root once corrected by its own error at the
+    # first solve (the reading of that solve's footprint; its bias varies slowly with theta)
+    dist = read_meas - _reading({k: a.values[k] for k in meas}, sub, V, gamma, rho, g, lo, hi)
+    step = math.copysign(min(max(abs(dist), PROBE_MIN), PROBE_MAX), dist)
+    if abs(min(max(th + step, lo), hi) - th) < PROBE_MIN:    # at an end of the range
+        step = -step
+    b = _solve_near(F, min(max(th + step, lo), hi), lo, hi, failed) or F(th - step)
     if a.regime != b.regime:        # the probe pair straddles a regime change: other side
         b = _solve_near(F, th - step, lo, hi, failed, None) or b
     for _ in range(3):
@@ -472,6 +483,11 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     pts = sorted([(a.theta, c(a.theta)), (b.theta, c(b.theta))])
     _check_step(F, pts[0][0], pts[1][0], w, slopes, cache, meas)
     last_step = abs(pts[1][0] - pts[0][0])
+    # the smallest bracketing step: the angle the probe pair's resolution leaves uncertain,
+    # a third of it as the root's xtol below (the second solve sits near the root)
+    min_step = max(_angle_error(meas, slopes, w, {k: max(a.sigma[k], b.sigma[k]) for k in meas})
+                   / 3.0, _angle_error(meas, slopes, w, {k: ftol * meas[k] for k in meas}) / 3.0,
+                   1e-4)
     for _ in range(16):
         if pts[0][1] <= 0.0 <= pts[-1][1]:
             break
@@ -480,7 +496,7 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         edge_t, edge_c = (ta, ca) if down else (tb, cb)
         slope = (cb - ca) / (tb - ta)
         want = 1.3 * abs(edge_c / slope) if slope > 0 else 2.0 * last_step
-        d = min(max(want, 1.0), 4.0 * last_step)
+        d = min(max(want, min_step), 4.0 * last_step)
         tn = min(max(edge_t - d if down else edge_t + d, lo), hi)
         if tn == edge_t:                  # at the end of the range without a sign change
             _unreachable(F, meas, lo, hi, sub, V, pts, failed, down)
@@ -630,17 +646,22 @@ def _check_step(F, t_lo, t_hi, w, slopes, cache, meas):
         _not_monotone(cache, meas)
 
 
-def _start(meas, sub, V, gamma, rho, g, lo, hi):
-    """Start angle [deg]: the flat reading of the area-equivalent diameter, through Wenzel
-    (grooves) or Cassie (stripes); with both diameters the mean of that and the reading of
-    D_par (a drop elongated along the pattern reads too steep from its area, too flat from
-    its length: on the CD's grooves at theta_Y = 60 deg, 82 and 42 deg)."""
+def _reading(meas, sub, V, gamma, rho, g, lo, hi):
+    """The flat reading [deg] of a footprint (the observables ``meas``): the axisymmetric
+    drop's angle (density ``rho`` [kg/m^3], gravity ``g`` [m/s^2], angle to 1e-3 relative) of
+    the area-equivalent diameter, through Wenzel (grooves) or Cassie (stripes); with both
+    diameters the mean of that and the reading of D_par (a drop elongated along the pattern
+    reads too steep from its area, too flat from its length: on the CD's grooves at theta_Y =
+    60 deg, 82 and 42 deg). It starts the search, and read on a forward solve's own footprint
+    it gives its own error there (the slopes' second solve). The reading without gravity (a
+    closed form) undershot: its slope in theta_Y is 0.86-0.91 on the seed's grooved grid
+    against 0.99-1.03 with gravity, and the second solve fell 0.4 deg short of the answer."""
     from .inverse_flat import flat_angle_from_footprint
 
     def reading(D):
         try:
             th_a = flat_angle_from_footprint(volume=V, surface_tension=gamma, diameter=D,
-                                             density=rho, gravity=g, tol=1e-6).contact_angle
+                                             density=rho, gravity=g, tol=1e-3).contact_angle
         except InputError:
             th_a = 0.5 * (lo + hi)
         ca = math.cos(math.radians(th_a))
@@ -652,13 +673,11 @@ def _start(meas, sub, V, gamma, rho, g, lo, hi):
         return math.degrees(math.acos(min(max(cy, -1.0), 1.0)))
 
     if "contact_area" in meas:
-        th = reading(2.0 * math.sqrt(meas["contact_area"] / math.pi))
-    elif len(meas) == 2:
-        th = 0.5 * (reading(math.sqrt(meas["diameter_parallel"] * meas["diameter_perpendicular"]))
-                    + reading(meas["diameter_parallel"]))
-    else:
-        th = reading(next(iter(meas.values())))
-    return min(max(th, lo + 1.0), hi - 1.0)
+        return reading(2.0 * math.sqrt(meas["contact_area"] / math.pi))
+    if len(meas) == 2:
+        return 0.5 * (reading(math.sqrt(meas["diameter_parallel"] * meas["diameter_perpendicular"]))
+                      + reading(meas["diameter_parallel"]))
+    return reading(next(iter(meas.values())))
 
 
 def _range_text(s, meas):

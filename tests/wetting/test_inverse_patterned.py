@@ -215,6 +215,26 @@ def test_fake_linear_map_is_inverted_exactly(monkeypatch):
     assert len(set(calls)) == r.iterations <= 8
 
 
+def test_fake_biased_reading_is_corrected_at_the_second_solve(monkeypatch):
+    # a forward map whose footprint reads 0.7 deg too steep everywhere: D_par is the
+    # no-gravity cap's diameter at the Wenzel angle of theta_Y + 0.7 (the reading, without
+    # density, inverts exactly that), so the reading corrected by its own error at the
+    # first solve puts the second solve on the answer, 67 deg, and the search stops there
+    from mixwet.wetting.cap import cap_geometry
+
+    def dpar(th):
+        ca = CD.roughness * math.cos(math.radians(th + 0.7))
+        return float(cap_geometry(V, math.degrees(math.acos(ca)))["base_diameter"])
+
+    calls = _fake_solve(monkeypatch, dpar, _lin(2e-3, 0.0))
+    r = contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=dpar(67.0))
+    assert calls[0] == pytest.approx(67.7, abs=1e-6)      # the reading of the measured D_par
+    assert calls[1] == pytest.approx(67.0, abs=1e-6)      # corrected by its error at calls[0]
+    assert abs(r.contact_angle - 67.0) <= r.contact_angle_error
+    assert len(set(calls)) == r.iterations <= 3
+
+
 def test_fake_root_is_resolved_to_the_forward_solves_resolution_only(monkeypatch):
     # a curved map (Brent needs steps to close in); forward estimates of 0.5 % (unconverged
     # pinning edges): the fit's sigma puts ~0.5 deg on the angle, and Brent stops at a third
