@@ -17,9 +17,12 @@ Method (each forward solve is a mesh solve costing seconds, so few are used):
    (grooves of roughness r) or Cassie's area-weighted cosines (stripes).
 2. Slopes: the second forward solve lies where the reading, corrected by its own error at
    the first (the reading of the first solve's footprint), puts the answer: theta_2 =
-   theta_1 + R(O^meas) - R(O(theta_1)), at least ``PROBE_MIN`` and at most ``PROBE_MAX``
-   from theta_1 (the reading's bias varies slowly with theta_Y: on the seed's grooved grid
-   theta_2 fell within 0.06 deg of the answer from starts 0.6 deg away). The two give
+   theta_1 + R(O^meas) - R(O(theta_1)) (the reading's bias varies slowly with theta_Y: on
+   the seed's grooved grid theta_2 fell within 0.06 deg of the answer from starts 0.6 deg
+   away), at most ``PROBE_MAX`` from theta_1 and at least ``PROBE_MIN`` and the span over
+   which the first solve resolves a change (2.5 times the reading's change as D_par moves
+   by its resolution sigma: on explicit grooves a pitch apart it is several degrees; the
+   search keeps the solves near the root that did not resolve it). The two give
    s_i = dO_i/dtheta for the observables O_i (D_par, D_perp, contact area), widened while
    no given observable changes by more than twice its resolution sigma_i over the span.
 3. One residual, with the slopes held fixed,
@@ -449,8 +452,16 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
                                float("nan"), {"samples": _rows(cache)})
     # the second solve where the reading puts the root once corrected by its own error at the
     # first solve (the reading of that solve's footprint; its bias varies slowly with theta)
-    dist = read_meas - _reading({k: a.values[k] for k in meas}, sub, V, gamma, rho, g, lo, hi)
-    step = math.copysign(min(max(abs(dist), PROBE_MIN), PROBE_MAX), dist)
+    o_a = {k: a.values[k] for k in meas}
+    dist = read_meas - _reading(o_a, sub, V, gamma, rho, g, lo, hi)
+    # and at least where the first solve resolves the change: 2.5 times the (no-gravity)
+    # reading's change as the observable that follows it (D_par, else the area, else D_perp;
+    # a pinned D_perp does not) moves by its resolution sigma (the slopes want 2 sigma)
+    k0 = next(k for k in ("diameter_parallel", "contact_area", "diameter_perpendicular")
+              if k in meas)
+    span = 2.5 * abs(_reading(dict(o_a, **{k0: o_a[k0] + a.sigma[k0]}), sub, V, gamma, 0.0, g,
+                              lo, hi) - _reading(o_a, sub, V, gamma, 0.0, g, lo, hi))
+    step = math.copysign(min(max(abs(dist), span, PROBE_MIN), PROBE_MAX), dist)
     if abs(min(max(th + step, lo), hi) - th) < PROBE_MIN:    # at an end of the range
         step = -step
     b = _solve_near(F, min(max(th + step, lo), hi), lo, hi, failed) or F(th - step)
@@ -479,10 +490,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         s = F(theta)
         return sum(w[k] * slopes[k] * (s.values[k] - meas[k]) for k in meas)
 
-    # 3. bracket by secant steps from the probe pair, then Brent
-    pts = sorted([(a.theta, c(a.theta)), (b.theta, c(b.theta))])
-    _check_step(F, pts[0][0], pts[1][0], w, slopes, cache, meas)
-    last_step = abs(pts[1][0] - pts[0][0])
+    # 3. bracket by secant steps from the solved points, then Brent
+    _check_step(F, min(a.theta, b.theta), max(a.theta, b.theta), w, slopes, cache, meas)
+    last_step = abs(b.theta - a.theta)
+    pts = sorted((t, c(t)) for t in cache)
     # the smallest bracketing step: the angle the probe pair's resolution leaves uncertain,
     # a third of it as the root's xtol below (the second solve sits near the root)
     min_step = max(_angle_error(meas, slopes, w, {k: max(a.sigma[k], b.sigma[k]) for k in meas})
@@ -516,8 +527,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     else:
         raise ConvergenceError("patterned inverse: no bracket of the root in 16 steps",
                                len(cache), float("nan"), {"samples": _rows(cache)})
-    bracket = next((p0[0], p1[0]) for p0, p1 in zip(pts, pts[1:], strict=False)
-                   if p0[1] <= 0.0 <= p1[1])
+    # the sign change nearest the root (solves that did not resolve the slopes lie near it)
+    bracket = min(((p0, p1) for p0, p1 in zip(pts, pts[1:], strict=False)
+                   if p0[1] <= 0.0 <= p1[1]), key=lambda pr: min(-pr[0][1], pr[1][1]))
+    bracket = (bracket[0][0], bracket[1][0])
     # xtol: a third of the angle error the forward solves cause through the slopes, by the
     # tolerance asked or by the bracket's resolution sigma where that is larger (a root
     # resolved below the solves' own resolution only chases their pinning steps)
