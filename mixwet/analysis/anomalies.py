@@ -72,7 +72,7 @@ class AnomalyFlags:
 def flag_anomalies(x, y, uncertainty=None, *, k: float = 3.0, sign: bool = True,
                    outlier: bool = True,
                    sign_k: float = 1.0, degree: int = 2, neighbours: int = 6,
-                   label: str = "value", zero_tol: float = 0.0) -> AnomalyFlags:
+                   label: str = "value", zero_tol=0.0) -> AnomalyFlags:
     """Flag anomalous points of a sweep ``y(x)``: isolated sign changes and outliers.
 
     Parameters
@@ -99,9 +99,10 @@ def flag_anomalies(x, y, uncertainty=None, *, k: float = 3.0, sign: bool = True,
         Points in each local fit, ``degree + 2 <= neighbours``. Default 6.
     label : str
         Name of ``y`` used in the reasons.
-    zero_tol : float
-        Values with ``|y| <= zero_tol`` (same unit as ``y``) have no sign in the sign test,
-        >= 0; e.g. a deviation that is zero up to the solver's tolerance. Default 0.
+    zero_tol : float or array
+        Values with ``|y| <= zero_tol`` (same unit as ``y``; one per point or one for all)
+        have no sign in the sign test, >= 0; e.g. a deviation that is zero up to the solver's
+        tolerance, or up to each point's own error bound. Default 0.
 
     Returns
     -------
@@ -121,7 +122,10 @@ def flag_anomalies(x, y, uncertainty=None, *, k: float = 3.0, sign: bool = True,
         raise InputError("x", xs.tolist(), "distinct values")
     in_range("k", k, 0, None, lo_open=True)
     in_range("sign_k", sign_k, 0, None)
-    in_range("zero_tol", zero_tol, 0, None)
+    zt = in_range("zero_tol", zero_tol, 0, None)
+    if zt.ndim and zt.shape != xs.shape:
+        raise InputError("zero_tol", zt.shape, f"a number or an array of the shape of x ({xs.shape})")
+    zt = np.broadcast_to(zt, xs.shape)
     if int(degree) != degree or not 0 <= degree <= 3:
         raise InputError("degree", degree, "an integer 0..3")
     if int(neighbours) != neighbours or neighbours < degree + 2:
@@ -138,7 +142,7 @@ def flag_anomalies(x, y, uncertainty=None, *, k: float = 3.0, sign: bool = True,
     reasons: list[list[str]] = [[] for _ in range(n)]
 
     if sign and n >= 3:
-        s = np.where(np.abs(yo) > zero_tol, np.sign(yo), 0.0)
+        s = np.where(np.abs(yo) > zt[order], np.sign(yo), 0.0)
         if uo is not None:
             s = np.where(np.abs(yo) > sign_k * uo, s, 0.0)
         for i in range(n):

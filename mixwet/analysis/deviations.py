@@ -253,7 +253,7 @@ def run_deviations(system: str = "methanol-water", concentrations=None, T: float
     tab = _tabulate(ctx, sides, results, meas, opts)
     support = _normalise_step(tab, opts["normalise"])
     series = _propagate(tab, ctx, sides, results, opts["normalise"], support)
-    tests = _flag_step(tab, series, opts)
+    tests = _flag_step(tab, series, opts, support)
     meta = _meta(tab, ctx, mv, meas, opts, tests)
     tab.attrs.update(meta)
     return DeviationRun(table=tab, ideal=[_drop_or_none(r) for r in results["ideal"]],
@@ -1184,10 +1184,11 @@ def _scale_column(tab, name):
     return f"diameter_norm_{side}"
 
 
-def _flag_step(tab, series, o):
+def _flag_step(tab, series, o, support=None):
     """Flag and reason columns from the anomaly flagger on each deviation series; points where a
     series is zero by construction are not tested, and differences below the solver's
-    resolution have no sign."""
+    resolution have no sign (on grooves: :func:`_drop_resolution`, over the rows ``support``
+    the diameters are normalised on; None: every row)."""
     n = len(tab)
     flag = np.zeros(n, dtype=bool)
     reason = [""] * n
@@ -1198,11 +1199,11 @@ def _flag_step(tab, series, o):
                  else np.zeros(n, dtype=bool))
     regime_note = [""] * n
     # on grooves the drops' own error estimates (bounds, far below tol where the model is
-    # sharp) say what difference has no sign: 3 x the two drops' estimates
+    # sharp) say what difference has no sign, per row
     est = None
     if "regime" in tab:
-        est = 3.0 * np.nanmax(np.r_[tab["error_estimate_ideal"].to_numpy(dtype=float)
-                                    + tab["error_estimate_sim"].to_numpy(dtype=float), 0.0])
+        est = _drop_resolution(tab, o["normalise"],
+                               np.ones(n, dtype=bool) if support is None else support)
     for name, unc in series.items():
         y = tab[name].to_numpy(dtype=float)
         ok = np.isfinite(y)
@@ -1224,7 +1225,7 @@ def _flag_step(tab, series, o):
             continue
         # a difference below ~10 solver tolerances of the normalised diameters has no sign
         scale = float(np.nanmax(np.abs(tab[_scale_column(tab, name)])))
-        zero_tol = 10.0 * o["tol"] * scale if est is None else est * scale
+        zero_tol = 10.0 * o["tol"] * scale if est is None else est[ok] * scale
         f = flag_anomalies(x[ok], y[ok], None if u is None else u[ok], k=o["k"],
                            label=_LABELS[name], zero_tol=zero_tol)
         if f.outlier_test:
@@ -1248,6 +1249,39 @@ def _flag_step(tab, series, o):
     if "regime" in tab:
         tab["regime_note"] = regime_note
     return tests
+
+
+def _drop_resolution(tab, norm, support) -> np.ndarray:
+    """Per row, the deviation below which a difference of normalised diameters has no sign on
+    grooves [-, of the normalised scale]: 3 x the row's ideal and simulated drops' error
+    estimates (bounds), plus, where the two sides are normalised by different drops, the
+    largest such sum over ``support`` (one of them normalises each side). With ``"first"`` or
+    ``"last"`` at a pure end both sides share the normalising drop (one solve), whose error
+    then scales the deviation itself; with ``"none"`` or a number nothing is normalised.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"error_estimate_ideal": [1e-3, 2e-3, 4e-3],
+    ...                   "error_estimate_sim": [1e-3, 1e-3, float("nan")],
+    ...                   "diameter_ideal_m": [1.0, 1.1, 1.2], "diameter_sim_m": [1.0, 1.2, 1.3]})
+    >>> _drop_resolution(t, "first", np.ones(3, bool)).round(6).tolist()   # shared drop
+    [0.006, 0.009, 0.012]
+    >>> _drop_resolution(t, "max", np.ones(3, bool)).round(6).tolist()     # + 3 x 0.004
+    [0.018, 0.021, 0.024]
+    """
+    e = (np.nan_to_num(tab["error_estimate_ideal"].to_numpy(dtype=float))
+         + np.nan_to_num(tab["error_estimate_sim"].to_numpy(dtype=float)))
+    extra = 0.0
+    if isinstance(norm, str) and norm != "none" and support.any():
+        rows = np.flatnonzero(support)
+        shared = False
+        if norm in ("first", "last"):
+            r = rows[0] if norm == "first" else rows[-1]
+            shared = tab["diameter_ideal_m"].iloc[r] == tab["diameter_sim_m"].iloc[r]
+        if not shared:
+            extra = float(e[rows].max())
+    return 3.0 * (e + extra)
 
 
 # --- metadata -----------------------------------------------------------------------------

@@ -167,3 +167,19 @@ def test_values_below_zero_tol_have_no_sign():
     assert not flag_anomalies(X, y, zero_tol=1e-9).flag.any()
     with pytest.raises(InputError):
         flag_anomalies(X, y, zero_tol=-1.0)
+
+
+def test_zero_tol_per_point():
+    # SYNTHETIC: a dip to -0.02 at one point; a point's own bound decides whether it has a
+    # sign: 0.03 there takes it (no flag), 0.01 there leaves it (flagged), whatever the others'
+    y = smooth(X)
+    y[8] = -0.02
+    loose = np.full(len(X), 1e-3)
+    loose[8] = 0.03
+    assert not flag_anomalies(X, y, zero_tol=loose).flag.any()
+    tight = np.full(len(X), 0.05)
+    tight[8] = 0.01
+    tight[[7, 9]] = 1e-3        # the neighbours keep their signs
+    assert flag_anomalies(X, y, zero_tol=tight).indices.tolist() == [8]
+    with pytest.raises(InputError, match="zero_tol"):
+        flag_anomalies(X, y, zero_tol=[0.1, 0.2])

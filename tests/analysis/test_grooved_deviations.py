@@ -102,13 +102,33 @@ def _flag_table(change_at):
 @pytest.mark.parametrize("count", [False, True])
 def test_a_sign_change_at_a_regime_change_is_flagged_only_on_request(count):
     t = _flag_table(change_at={2})
-    _flag_step(t, {"deviation_parallel_sim": None}, {"k": 3.0, "tol": 1e-2, "flag_regime_changes": count})
+    opts = {"k": 3.0, "tol": 1e-2, "normalise": "none"}
+    _flag_step(t, {"deviation_parallel_sim": None}, dict(opts, flag_regime_changes=count))
     assert t["flag"].tolist() == [False, False, count, False, False]
     assert ("not counted" in t["regime_note"].iloc[2]) is (not count)
     # away from a regime change the same sign change is flagged either way
     t2 = _flag_table(change_at=set())
-    _flag_step(t2, {"deviation_parallel_sim": None}, {"k": 3.0, "tol": 1e-2, "flag_regime_changes": False})
+    _flag_step(t2, {"deviation_parallel_sim": None}, dict(opts, flag_regime_changes=False))
     assert t2["flag"].tolist() == [False, False, True, False, False]
+
+
+def test_each_row_is_signed_by_its_own_drops_estimates():
+    # SYNTHETIC estimates: the sign change at 0.3 (-0.03) has drops known to 2e-3 each (no sign
+    # below 3 x 4e-3 = 0.012); the row at 0.5 has drops known only to 0.02 each. Each row is
+    # judged by its own drops: 0.3 keeps its sign and is flagged, 0.5 (0.01) has none. (A
+    # sweep-wide bound, 3 x 0.04, would leave every row unsigned.)
+    t = _flag_table(change_at=set())
+    t["error_estimate_ideal"] = t["error_estimate_sim"] = [1e-3, 1e-3, 2e-3, 1e-3, 0.02]
+    opts = {"k": 3.0, "tol": 1e-2, "normalise": "none", "flag_regime_changes": False}
+    _flag_step(t, {"deviation_parallel_sim": None}, opts)
+    assert t["flag"].tolist() == [False, False, True, False, False]
+    # normalised by a drop that differs between the sides ("max" here), that drop's error adds
+    # the largest row sum, 0.04, to every row (3 x 0.044 > 0.03): no sign change is left
+    t = _flag_table(change_at=set())
+    t["error_estimate_ideal"] = t["error_estimate_sim"] = [1e-3, 1e-3, 2e-3, 1e-3, 0.02]
+    t["diameter_ideal_m"], t["diameter_sim_m"] = 1.0, 1.0 + t["deviation_parallel_sim"]
+    _flag_step(t, {"deviation_parallel_sim": None}, dict(opts, normalise="max"))
+    assert not t["flag"].any()
 
 
 @pytest.mark.slow
