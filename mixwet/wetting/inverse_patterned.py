@@ -17,12 +17,10 @@ Method (each forward solve is a mesh solve costing seconds, so few are used):
    (grooves of roughness r) or Cassie's area-weighted cosines (stripes).
 2. Slopes: the second forward solve lies where the reading, corrected by its own error at
    the first (the reading of the first solve's footprint), puts the answer: theta_2 =
-   theta_1 + R(O^meas) - R(O(theta_1)) (the reading's bias varies slowly with theta_Y: on
-   the seed's grooved grid theta_2 fell within 0.06 deg of the answer from starts 0.6 deg
-   away), at most ``PROBE_MAX`` from theta_1 and at least ``PROBE_MIN`` and the span over
-   which the first solve resolves a change (2.5 times the reading's change as D_par moves
-   by its resolution sigma: on explicit grooves a pitch apart it is several degrees; the
-   search keeps the solves near the root that did not resolve it). The two give
+   theta_1 + R(O^meas) - R(O(theta_1)) (the reading's bias varies slowly with theta_Y), at
+   most ``PROBE_MAX`` from theta_1 and at least ``PROBE_MIN`` and the span over which the
+   first solve resolves a change (2.5 times the reading's change as D_par moves by its
+   resolution sigma; on coarse explicit grooves several degrees). The two give
    s_i = dO_i/dtheta for the observables O_i (D_par, D_perp, contact area), widened while
    no given observable changes by more than twice its resolution sigma_i over the span.
 3. One residual, with the slopes held fixed,
@@ -666,9 +664,8 @@ def _reading(meas, sub, V, gamma, rho, g, lo, hi):
     diameters the mean of that and the reading of D_par (a drop elongated along the pattern
     reads too steep from its area, too flat from its length: on the CD's grooves at theta_Y =
     60 deg, 82 and 42 deg). It starts the search, and read on a forward solve's own footprint
-    it gives its own error there (the slopes' second solve). The reading without gravity (a
-    closed form) undershot: its slope in theta_Y is 0.86-0.91 on the seed's grooved grid
-    against 0.99-1.03 with gravity, and the second solve fell 0.4 deg short of the answer."""
+    it gives its own error there (the slopes' second solve): with gravity its slope in theta_Y
+    is close to 1, so that error varies slowly."""
     from .inverse_flat import flat_angle_from_footprint
 
     def reading(D):
