@@ -460,6 +460,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
     span = 2.5 * abs(_reading(dict(o_a, **{k0: o_a[k0] + a.sigma[k0]}), sub, V, gamma, 0.0, g,
                               lo, hi) - _reading(o_a, sub, V, gamma, 0.0, g, lo, hi))
     step = math.copysign(min(max(abs(dist), span, PROBE_MIN), PROBE_MAX), dist)
+    if span > 2.0 * abs(dist):
+        # a coarse resolution, not the root, sets the span: up, where the footprint follows
+        # the angle (towards wetting the pattern holds the line, and the model's range ends)
+        step = abs(step)
     if abs(min(max(th + step, lo), hi) - th) < PROBE_MIN:    # at an end of the range
         step = -step
     b = _solve_near(F, min(max(th + step, lo), hi), lo, hi, failed) or F(th - step)

@@ -96,13 +96,11 @@ def test_round_trip_grooved_polycarbonate(theta):
 
 
 @pytest.mark.slow
-@pytest.mark.skip(reason="too slow at the default tol (issue 15): one forward mesh solve on this "
-                  "stripe at theta_Y 50 deg takes 145 s at tol 1e-3 (9.3 s at 1e-2, measured "
-                  "2026-12-16 on the loaded 2-core machine) and the inverse needs about 6, so "
-                  "~15 min; at tol=1e-2 it finishes (47.5 s, 6 solves, 49.67 +- 12.8 deg) but its "
-                  "error bound from one diameter is then too wide to test much; run it again when "
-                  "striped forward solves are affordable at 1e-3")
 def test_round_trip_striped_one_diameter():
+    # one diameter along stripes 0.4 mm apart resolves the angle to ~12 deg only (a stripe's
+    # step of the width moves D_par by 5 %), and below ~46 deg D_par falls again within that
+    # resolution: the search must not widen its slope span into that range (it raised
+    # "not monotone" when it did). ~4 forward solves of ~5-8 s at the default tol
     sub = Striped(period=400e-6, width=100e-6, contact_angle=100.0)
     f = _forward(50.0, sub)
     r = _inverse(sub, diameter_parallel=f.base_diameter_parallel)
