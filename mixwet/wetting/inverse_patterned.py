@@ -20,7 +20,9 @@ Method (each forward solve is a mesh solve costing seconds, so few are used):
    theta_1 + R(O^meas) - R(O(theta_1)) (the reading's bias varies slowly with theta_Y), at
    most ``PROBE_MAX`` from theta_1 and at least ``PROBE_MIN`` and the span over which the
    first solve resolves a change (2.5 times the reading's change as D_par moves by its
-   resolution sigma; on coarse explicit grooves several degrees). The two give
+   resolution sigma; on coarse explicit grooves several degrees), upwards where that span
+   is more than twice the corrected distance (towards wetting the pattern holds the line,
+   and the footprint can fall and rise within its resolution). The two give
    s_i = dO_i/dtheta for the observables O_i (D_par, D_perp, contact area), widened while
    no given observable changes by more than twice its resolution sigma_i over the span.
 3. One residual, with the slopes held fixed,
