@@ -388,10 +388,8 @@ def band_grid(path, scenes=BAND_DEPOSITED + BAND_GIBBS):
     """Band solves at the half-width of each drop's user-path answer (tol 1e-2) on
     BAND_RINGS, started from both stretch families ((a_W / b)^(1/2) and a_W / b; Gibbs-pinned
     bands the first only), against the band on 96/192/384 rings: one CSV row per solve."""
-    import math
 
     from mixwet.scenes import scene_from_mixture
-    from mixwet.wetting.mesh.build import cap_radius
     from mixwet.wetting.mesh.levels import solve_problem
     from mixwet.wetting.mesh.newton import newton_gtol
     from mixwet.wetting.mesh.substrates import effective as eff
@@ -405,8 +403,7 @@ def band_grid(path, scenes=BAND_DEPOSITED + BAND_GIBBS):
         u = solve_mesh(sc, tol=1e-2, grooves="effective")
         dep = u.extra["pinning"].startswith("as-deposited")
         b = float(u.extra["band_half_width_m"])
-        th_w = math.degrees(math.acos(eff._wenzel_cos(sc)))
-        a_w = cap_radius(vol, th_w) * math.sin(math.radians(th_w))
+        a_w = eff.wenzel_cap_radius(sc)
         ref = eff._solve_band(sc, 1e-3, b, a_w, rings=EFFECTIVE_REF_RINGS, deposited=dep,
                               gtol=newton_gtol(1e-4))
         label = f"x {x:g} V {vol * 1e9:g} uL theta {theta:g}"

@@ -466,9 +466,11 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         # a coarse resolution, not the root, sets the span: up, where the footprint follows
         # the angle (towards wetting the pattern holds the line, and the model's range ends)
         step = abs(step)
-    if abs(min(max(th + step, lo), hi) - th) < PROBE_MIN:    # at an end of the range
+    target = min(max(th + step, lo), hi)
+    if abs(target - th) < PROBE_MIN:    # at an end of the range: the other side
         step = -step
-    b = _solve_near(F, min(max(th + step, lo), hi), lo, hi, failed) or F(th - step)
+        target = min(max(th + step, lo), hi)
+    b = _solve_near(F, target, lo, hi, failed) or F(th - step)
     if a.regime != b.regime:        # the probe pair straddles a regime change: other side
         b = _solve_near(F, th - step, lo, hi, failed, None) or b
     for _ in range(3):

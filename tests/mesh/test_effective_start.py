@@ -128,16 +128,13 @@ def _seed_drop():
     """The methanol + ethanol seed drop of benchmarks/grooved_deviations_timing.py (9 uL,
     50 %, theta_Y 64.6 deg; gamma_lv and density from the property layer) and its Wenzel
     cap's base radius a_W [m]."""
-    import math
 
     from mixwet.properties.wetting_inputs import wetting_inputs
-    from mixwet.wetting.mesh.build import cap_radius
 
     w = wetting_inputs("methanol-ethanol", [0.5], 298.15, "grooved-polycarbonate")
     sc = Scene(volume=9e-9, surface_tension=float(w["surface_tension"][0]), contact_angle=64.6,
                density=float(w["density"][0]), gravity=9.80665, substrate=SUB)
-    th_w = math.degrees(math.acos(SUB.roughness * math.cos(math.radians(64.6))))
-    return sc, cap_radius(9e-9, th_w) * math.sin(math.radians(th_w))
+    return sc, effective.wenzel_cap_radius(sc)
 
 
 def test_a_band_started_from_a_nearby_band_solves_the_same_drop_in_fewer_steps():
@@ -311,10 +308,8 @@ def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
     and the solve raised. The solved aspects, 2.56 at 38 deg and 2.05 at 39, are about
     (a_W / b)^2, where the stretch a_W / b starts; the round start and the other family
     are the retries."""
-    import math
 
     from mixwet.scenes import scene_from_mixture
-    from mixwet.wetting.mesh.build import cap_radius
 
     def scene(theta):
         m = scene_from_mixture("methanol-ethanol", 0.3, 298.15, "grooved-polycarbonate",
@@ -323,12 +318,12 @@ def test_a_wide_band_near_the_wicking_angle_starts_at_its_own_aspect():
                      contact_angle=theta, density=float(m.density), gravity=float(m.gravity),
                      substrate=m.substrate)
 
-    r38, r39 = (effective.solve_grooved_effective(scene(t), TOL) for t in (38.0, 39.0))
-    for r in (r38, r39):
+    sc38, sc39 = scene(38.0), scene(39.0)
+    r38, r39 = (effective.solve_grooved_effective(sc, TOL) for sc in (sc38, sc39))
+    for sc, r in ((sc38, r38), (sc39, r39)):
         assert r.extra["pinning"].startswith("as-deposited")
         assert r.converged and r.error_estimate <= TOL
-        th_w = r.extra["wenzel_angle_deg"]
-        q = cap_radius(9e-9, th_w) * math.sin(math.radians(th_w)) / r.extra["band_half_width_m"]
+        q = effective.wenzel_cap_radius(sc) / r.extra["band_half_width_m"]
         assert r.extra["start_stretch"] == pytest.approx(q, rel=1e-12)
         # the solved aspect within 25 % of the start's, (a_W / b)^2 (measured 0.1 and 2.4 %;
         # 21 % at 37 deg, where the drop is a rivulet)

@@ -64,7 +64,7 @@ from ..wall import striped_wall
 
 __all__ = ["BandStart", "COARSE_STAGE", "groove_slope_deg", "pinning_limit_deg", "solve_grooved_effective", "edge_positions",
            "wicks", "wicking_result", "rivulet_limit_deg", "start_stretch_for_band", "band_wall",
-           "band_problem", "GROOVED_DEFAULT_TOL"]
+           "band_problem", "GROOVED_DEFAULT_TOL", "wenzel_cap_radius"]
 
 _BARRIER = 0.999      # w / gamma outside the band: acos(-0.999) = 177.4 deg holds the line
 _LIMIT_CAP = 175.0
@@ -112,6 +112,15 @@ def _wenzel_cos(scene):
                          f"{float(scene.contact_angle):g} deg; r cos theta_Y = {c:.4g}: a "
                          "Cassie state, not modelled)")
     return c
+
+
+def wenzel_cap_radius(scene) -> float:
+    """Base radius a_W [m] of the spherical cap of the scene's volume at its Wenzel angle
+    (cos theta_W = r cos theta_Y): the band widths' scale."""
+    from ..build import cap_radius
+
+    th_w = math.degrees(math.acos(_wenzel_cos(scene)))
+    return cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w))
 
 
 def wicks(scene) -> bool:
@@ -481,7 +490,7 @@ def solve_grooved_effective(scene, tol, *, rings=None, extrapolate=True, gtol=No
     lim = pinning_limit_deg(float(scene.contact_angle), sub)
     from ..build import cap_radius
 
-    a_w = cap_radius(float(scene.volume), th_w) * math.sin(math.radians(th_w))
+    a_w = wenzel_cap_radius(scene)
 
     # (b, {rings: level}) of the coarse probes and of the pilot band (below): the starts of
     # the bands near them. Solves at the requested resolution do not add to it, so that an
