@@ -354,10 +354,13 @@ def line_edges_command(quadratic: bool = False) -> str:
 
 
 def contact_line_extents(edges) -> tuple[float, float]:
-    """Base diameters (along x, along y) of a contact line given as Evolver edges, measured
-    as mixwet measures its own (:func:`mixwet.wetting.mesh.measure.footprint_and_angles`
-    on patterned substrates): the extent of the line where it crosses the footprint's centre
-    lines y = c_y and x = c_x, c the centre of the end points' bounding box.
+    """Base diameters (along x, along y) of a contact line given as Evolver edges: the
+    extent of the line where it crosses the footprint's centre lines y = c_y and x = c_x,
+    c the centre of the end points' bounding box, on Evolver's own edges. mixwet measures
+    its line (:func:`mixwet.wetting.mesh.measure.footprint_and_angles` on patterned
+    substrates) through the same centre lines, but reads each crossing off a cubic through
+    four line vertices rather than the straight edge: the two agree where a vertex lies on
+    each centre line.
 
     Each edge is the quadratic through its end points A, B and midpoint M (Evolver's
     quadratic model), P(t) = A + t (4M - 3A - B) + t^2 (2A + 2B - 4M), t in [0, 1]; with M

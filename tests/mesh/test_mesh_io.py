@@ -96,9 +96,10 @@ def test_striped_export_starts_centred_on_the_stripe():
     assert len(y) == 24 and 0.5 * (y.max() + y.min()) == pytest.approx(0.3, abs=1e-12)
 
 
-def test_contact_line_extents_of_straight_edges_is_mixwets_measure():
-    # linear model: the midpoint is the chord midpoint, and the extents through the centre
-    # lines are mixwet's own _extent of the polygon (same definition, to round-off)
+def test_contact_line_extents_of_straight_edges_is_mixwets_measure_on_vertices():
+    # linear model: the midpoint is the chord midpoint; this 4-ring line has a vertex on
+    # each centre line, where mixwet's cubic crossing (_extent) returns that vertex, so
+    # the two measures agree to round-off
     from mixwet.wetting.mesh.measure import _extent
 
     r = solve_mesh(WIDE, rings=4, delta=WIDE_DELTA, extrapolate=False)

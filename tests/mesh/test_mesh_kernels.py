@@ -181,3 +181,24 @@ def test_move_and_xyz_assemblies_are_one_form(term):
     Dflat = Dt.reshape(len(T), 9)
     blocks = np.einsum("mp,mpq,mq->mpq", Dflat, Hx, Dflat).reshape(len(T), 3, 3, 3, 3).sum((2, 4))
     assert _close(Hs, blocks)
+
+
+def test_footprint_extent_reads_crossings_off_a_cubic():
+    # an ellipse (semi-axes 1.5, 1) sampled at m points, none on the centre lines: the
+    # exact extents are 3 and 2; the chord between the two vertices around a crossing
+    # sags by about r (pi / m)^2 / 2, which the cubic through four vertices removes to O(h^4)
+    from mixwet.wetting.mesh.measure import _extent
+
+    def errors(m):
+        phi = 2 * np.pi * (np.arange(m) + 0.3) / m
+        P = np.stack([1.5 * np.cos(phi), np.sin(phi)], 1)
+        return abs(_extent(P, 0, 0.0) - 3.0), abs(_extent(P, 1, 0.0) - 2.0)
+
+    e50, e100, e200 = errors(50), errors(100), errors(200)
+    for k in (0, 1):
+        assert e50[k] < 0.05 * (math.pi / 50) ** 2      # far below the chord's sag
+        assert e50[k] / e100[k] > 10 and e100[k] / e200[k] > 10    # h^4: 16, the chord: 4
+    # a vertex on the centre line is returned as it is
+    phi = 2 * np.pi * np.arange(40) / 40
+    P = np.stack([1.5 * np.cos(phi), np.sin(phi)], 1)
+    assert _extent(P, 0, 0.0) == P[0, 0] - P[20, 0]

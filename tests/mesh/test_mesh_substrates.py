@@ -58,6 +58,19 @@ def test_stripe_resolution_is_the_coarsest_line_spacing_over_the_smoothing():
     assert "stripe_resolution" not in solve_mesh(_unit(60.0, Flat()), rings=8).extra
 
 
+def test_high_angle_stripe_diameters_converge_across_vertex_parity():
+    # theta 115 deg on 95 deg stripes (benchmarks/calibrate_mesh_estimate.py STRIPED_HIGH):
+    # above ~100 deg the line's vertex count follows the circumference (101 on the 32-ring
+    # level, 202 on 64), and the chord read off an odd line sagged by ~3e-4 of the diameter,
+    # so its changes were -2.7e-4 and -3.0e-4 from 32 to 64 to 128 rings (order < 0). Read
+    # off the cubic through the line's vertices they shrink like h^2 (4 per doubling)
+    sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=115.0,
+               substrate=Striped(period=2.5, width=0.8, contact_angle=95.0))
+    r = solve_mesh(sc, rings=64, delta=0.08)
+    d = np.diff(r.extra["raw"]["base_diameter_parallel"])
+    assert d[0] < 0 and d[1] < 0 and d[0] / d[1] > 2.0
+
+
 def test_striped_solution_is_a_local_minimum():
     # the projected Hessian at the converged point has no negative eigenvalue (besides
     # round-off), i.e. Newton found a minimum, not a saddle

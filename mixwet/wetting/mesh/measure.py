@@ -92,13 +92,55 @@ def _axis_rows(K):
 
 def _extent(P, axis, c):
     """Extent along ``axis`` of the closed polygon P where it crosses the line
-    P[:, 1 - axis] = c (the two outermost crossings)."""
+    P[:, 1 - axis] = c (the two outermost crossings), each crossing read off the cubic
+    through the four vertices around it (:func:`_crossing`)."""
     Q = np.roll(P, -1, axis=0)
     u0, u1 = P[:, 1 - axis] - c, Q[:, 1 - axis] - c
-    hit = (u0 == 0) | (u0 * u1 < 0)
+    hit = np.flatnonzero((u0 == 0) | (u0 * u1 < 0))
     t = np.where(u0[hit] == 0, 0.0, u0[hit] / np.where(u0[hit] == u1[hit], 1.0, u0[hit] - u1[hit]))
     v = P[hit, axis] + t * (Q[hit, axis] - P[hit, axis])
-    return float(v.max() - v.min())
+    return (_crossing(P, axis, c, hit[np.argmax(v)])
+            - _crossing(P, axis, c, hit[np.argmin(v)]))
+
+
+# power-basis coefficients (1, t, t^2, t^3) of the cubic through values at t = -1, 0, 1, 2
+_CUBIC = np.linalg.inv(np.vander(np.array([-1.0, 0.0, 1.0, 2.0]), 4, increasing=True))
+
+
+def _crossing(P, axis, c, j):
+    """Coordinate ``axis`` where the polygon's edge P[j] -> P[j+1], which crosses the line
+    P[:, 1 - axis] = c, does so on the parametric cubic through the vertices P[j-1..j+2]
+    (cyclic, parameter t = -1, 0, 1, 2; the root in t by Newton from the chord's).
+
+    The chord sags inside a convex line by about r (pi / m)^2 / 2 (m vertices): an O(h^2)
+    term that comes and goes with whether a vertex lies on the centre line (odd vertex
+    counts on the circumference-adapted rings above ~100 deg), and it made the levels'
+    diameters jump by ~3e-4 between ring counts. The cubic leaves O(h^4); on a vertex it
+    returns that vertex.
+
+    Examples
+    --------
+    >>> phi = 2 * np.pi * np.arange(7) / 7      # 7 points of the unit circle: none at pi
+    >>> P = np.stack([np.cos(phi), np.sin(phi)], 1)
+    >>> round(_crossing(P, 0, 0.0, 3), 4), round(_crossing(P, 0, 0.0, 0), 4)   # chord -0.901
+    (-0.9858, 1.0)
+    """
+    Q = P[np.arange(j - 1, j + 3) % len(P)]
+    u0, u1 = Q[1, 1 - axis] - c, Q[2, 1 - axis] - c
+    if u0 == 0:
+        return float(Q[1, axis])
+    cx, cy = _CUBIC @ Q[:, axis], _CUBIC @ Q[:, 1 - axis]
+    t = u0 / (u0 - u1)
+    for _ in range(8):
+        f = cy[0] - c + t * (cy[1] + t * (cy[2] + t * cy[3]))
+        df = cy[1] + t * (2.0 * cy[2] + 3.0 * t * cy[3])
+        if f == 0.0 or df == 0.0:
+            break
+        step = f / df
+        t = min(1.0, max(0.0, t - step))
+        if abs(step) < 1e-15:
+            break
+    return float(cx[0] + t * (cx[1] + t * (cx[2] + t * cx[3])))
 
 
 def footprint_and_angles(X, T, line, ring, n, K=5, local=False):
