@@ -123,12 +123,12 @@ STRIPED_D = (2.2906818, 1.8892176)
 
 def test_striped_plan_starts_below_the_floor_where_the_smoothing_is_resolved():
     # smoothed over 0.3, the coarsest level resolves the edges from n1 = 8: the plan is the
-    # striped law's (12 at 1e-3), not the 20-ring floor; smoothed over the default 0.1 it is
+    # striped law's (10 at 1e-3), not the 20-ring floor; smoothed over the default 0.1 it is
     # resolved from n1 = 24 only, and the floor's 10/20/40 levels stay
     assert chemical_problem(STRIPED, 0.3).resolved_from() == 8
     assert chemical_problem(STRIPED).resolved_from() == 24
     r = solve_mesh(STRIPED, tol=1e-3, delta=0.3)
-    assert r.extra["levels"] == [6, 12, 24] and r.extra["stripe_resolution"] <= 1.0
+    assert r.extra["levels"] == [5, 10, 20] and r.extra["stripe_resolution"] <= 1.0
     err = max(abs(r.base_diameter_parallel / STRIPED_D[0] - 1),
               abs(r.base_diameter_perpendicular / STRIPED_D[1] - 1))
     assert r.converged and err <= r.error_estimate <= 1e-3, (err, r.error_estimate)
@@ -140,7 +140,7 @@ def test_striped_plan_falls_back_to_the_floor_when_the_line_is_not_resolved(monk
     # smoothing, 0.1, at n1 = 8: spacing ~0.27) is not trusted: the floor's levels answer
     pb = chemical_problem(STRIPED)
     monkeypatch.setattr(MeshProblem, "resolved_from", lambda self: 8)
-    assert plan_rings(1e-3, 60.0, 0.0, "striped", pb.resolved_from()) == 12
+    assert plan_rings(1e-3, 60.0, 0.0, "striped", pb.resolved_from()) == 10
     r = solve_problem(pb, 1e-3)
     assert r.extra["levels"] == [10, 20, 40]
 

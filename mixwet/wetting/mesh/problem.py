@@ -178,7 +178,7 @@ class MeshProblem:
         return kinds[:1] if self.surface is not None else kinds
 
     def resolved_from(self) -> int | None:
-        """Smallest middle ring count n1 (a multiple of 4) whose coarsest level (n1/2 rings,
+        """Smallest even middle ring count n1 whose coarsest level (n1/2 rings,
         6 n1/2 contact-line vertices) is predicted to space its contact line at most
         ``feature_length`` apart, on a line 1.1 times the start cap's perimeter (an
         elongated drop's is longer: 1.01 times on the benchmark's striped scene); None
@@ -198,7 +198,7 @@ class MeshProblem:
         theta = math.radians(float(self.start_angle))
         perimeter = 1.1 * 2.0 * math.pi * cap_radius(1.0, float(self.start_angle)) * math.sin(theta)
         n_c = math.ceil(perimeter / (6.0 * float(self.feature_length)) - 1e-9)
-        return 4 * math.ceil(n_c / 2)
+        return 2 * n_c
 
     def started(self, kind: str) -> MeshProblem:
         """The problem with its start profile (and its arc-length table) of ``kind``."""

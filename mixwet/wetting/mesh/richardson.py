@@ -78,9 +78,10 @@ _PLAN_MARGIN = 1.25
 # held-out striped scenes whose estimate converges (benchmarks/calibrate_mesh_estimate.py
 # --striped-grid --delta-factor 0.3) was 0.18-0.83, median 0.47, quartiles 0.36 and 0.54;
 # C is that median, so about half of the first tries miss and re-plan with the law scaled
-# to the miss (:func:`next_rings`). The plan's ring counts are multiples of 4 (levels
-# n1/2, n1, 2 n1 all even): an odd coarsest level had 3-18 times the estimate of its even
-# neighbours on the benchmark's striped scene.
+# to the miss (:func:`next_rings`). The plan's ring counts are even; an odd coarsest level
+# estimated 3-18 times its even neighbours on the benchmark's striped scene until the
+# diameters were read off a cubic through the line vertices (:func:`.measure._crossing`),
+# and the plan kept to multiples of 4 until then.
 _STRIPE_C = 0.47
 # the coarsest n1 of that grid (below it the law and the estimate's safety are unmeasured)
 _STRIPE_MIN_RINGS = 8
@@ -141,7 +142,7 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
     ``law`` "flat": the smallest n1 >= 4 whose predicted estimate (:func:`predicted_estimate`)
     is below tol / 1.25. "striped" with ``resolved_from`` below
     the 20-ring floor (stripes whose edge smoothing the coarsest level resolves from that
-    n1 on, :meth:`.problem.MeshProblem.resolved_from`): the smallest multiple of 4, at least
+    n1 on, :meth:`.problem.MeshProblem.resolved_from`): the smallest even n1, at least
     that and 8, with 1.25 C n1^-3 <= tol (C = 0.47). Otherwise ("uncalibrated", grooves;
     stripes not resolved below the floor): the old h^2 law with its 20-ring floor
     (:func:`rings_for_tol`).
@@ -162,14 +163,14 @@ def plan_rings(tol: float, theta_deg: float, bond: float, law: str = "flat",
     >>> plan_rings(1e-3, 60.0, 0.0), plan_rings(1e-4, 60.0, 0.0), plan_rings(1e-5, 60.0, 0.0)
     (8, 16, 34)
     >>> [plan_rings(t, 60.0, 0.0, "striped", 8) for t in (1e-3, 1e-4, 1e-5)]
-    [12, 20, 40]
+    [10, 20, 40]
     >>> plan_rings(1e-3, 60.0, 0.0, "striped", 24), plan_rings(1e-3, 60.0, 0.0, "striped")
     (20, 20)
     """
     if law == "striped" and striped_resolved(resolved_from):
-        n = 4 * math.ceil(max(resolved_from, _STRIPE_MIN_RINGS) / 4)
+        n = 2 * math.ceil(max(resolved_from, _STRIPE_MIN_RINGS) / 2)
         while n < 128 and _PLAN_MARGIN * _STRIPE_C / n ** 3 > tol:
-            n += 4
+            n += 2
         return n
     if law != "flat":
         return rings_for_tol(tol)
@@ -192,7 +193,7 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     estimate may be pre-asymptotic and far too large), at least n1 + 2.
 
     On resolved stripes (``law`` "striped") the estimate's C n^-3 law (:func:`plan_rings`)
-    scaled to the measured estimate, for tol / 1.25, on multiples of 4; with ``tried``,
+    scaled to the measured estimate, for tol / 1.25, on even ring counts; with ``tried``,
     the (n1, estimate) pairs of the earlier tries, scaled to the smallest estimate of all.
     A finer try whose estimate rose is dominated by lines pinning at the stripe edges,
     not by the mesh size: on the held-out 95 deg drop on 110 deg stripes (tol 1e-4) the
@@ -204,19 +205,19 @@ def next_rings(n1: int, err: float, tol: float, theta_deg: float | None = None,
     >>> next_rings(20, 1.2e-4, 1e-4), next_rings(20, 1.0, 1e-4)
     (26, 40)
     >>> next_rings(12, 1.2e-4, 1e-4, law="striped"), next_rings(8, 1.0, 1e-4, law="striped")
-    (16, 16)
+    (14, 16)
     >>> next_rings(24, 1.8e-5, 1e-5, law="striped")
     32
     >>> next_rings(64, 4.8e-4, 1e-4, law="striped", tried=[(56, 1.14e-4)])
-    68
+    66
     >>> next_rings(8, 2e-3, 1e-3, 60.0, 0.0)
     12
     """
     hi = 2 * n1
-    if law == "striped":   # the C n^-3 law scaled to the miss, tol / 1.25, multiples of 4
+    if law == "striped":   # the C n^-3 law scaled to the miss, tol / 1.25, even
         n_at, e_at = min([*tried, (n1, err)], key=lambda t: t[1])
         n = n_at * (_PLAN_MARGIN * e_at / tol) ** (1.0 / 3.0)
-        return min(hi, max(n1 + 4, 4 * math.ceil(n / 4 - 1e-9)))
+        return min(hi, max(n1 + 2, 2 * math.ceil(n / 2 - 1e-9)))
     if theta_deg is None or law != "flat":
         return min(hi, max(n1 + 2, 2 * math.ceil(0.575 * n1 * math.sqrt(err / tol))))
     scale = err / predicted_estimate(n1, theta_deg, bond)
