@@ -19,7 +19,8 @@ tests' angles and Bond numbers; ``--striped-grid``: striped scenes that neither 
 the benchmark solve, at fixed rings and along the user's path ``solve_mesh(scene, tol=...)``,
 against a 96-ring solve, about two minutes; ``--striped-check``: the same on a second held-out
 set, STRIPED_CHECK; ``--delta-factor F`` smooths their stripe edges over F times the narrower
-of stripe and gap instead of the default 0.1; ``--grooved-grid``: held-out grooved scenes along
+of stripe and gap instead of the default 0.1; ``--ref-rings N`` takes the striped references on
+N rings instead of 96; ``--grooved-grid``: held-out grooved scenes along
 the user's path, the explicit model against its finest reachable solve and the effective model
 against itself with every band on 96/192/384 rings, about eight minutes; ``--grooved-check``: the explicit
 model on a second held-out set, GROOVED_EXPLICIT_CHECK; ``--striped-high`` and
@@ -243,10 +244,10 @@ def _write(path, rows, fields):
         w.writerows(rows)
 
 
-def striped_grid(path, delta_factor=0.1, scenes=STRIPED_GRID):
+def striped_grid(path, delta_factor=0.1, scenes=STRIPED_GRID, ref_rings=STRIPED_REF_RINGS):
     """Fixed-ring and user-path solves of ``scenes`` (STRIPED_GRID or STRIPED_CHECK),
     stripe edges smoothed over ``delta_factor`` times the narrower of stripe and gap,
-    against a STRIPED_REF_RINGS solve: one CSV row per solve with the worst output's true
+    against a ``ref_rings`` solve: one CSV row per solve with the worst output's true
     error over the estimate, whether that error is measured (MEASURABLE) and the solve's
     ``stripe_resolution``."""
     rows = []
@@ -255,7 +256,7 @@ def striped_grid(path, delta_factor=0.1, scenes=STRIPED_GRID):
                    gravity=1.0, substrate=Striped(period=period, width=width,
                                                   contact_angle=theta_s))
         delta = delta_factor * min(width, period - width)
-        fine = solve_mesh(sc, rings=STRIPED_REF_RINGS, delta=delta)
+        fine = solve_mesh(sc, rings=ref_rings, delta=delta)
         ref = _values(fine)
         runs = [("rings", n, dict(rings=n)) for n in STRIPED_RINGS]
         runs += [("tol", t, dict(tol=t)) for t in STRIPED_TOLS]
@@ -444,7 +445,8 @@ def main(argv=None):
         factor = float(argv[argv.index("--delta-factor") + 1]) if "--delta-factor" in argv else 0.1
         scenes = (STRIPED_CHECK if "--striped-check" in argv else
                   STRIPED_HIGH if "--striped-high" in argv else STRIPED_GRID)
-        striped_grid(path, factor, scenes)
+        ref = int(argv[argv.index("--ref-rings") + 1]) if "--ref-rings" in argv else STRIPED_REF_RINGS
+        striped_grid(path, factor, scenes, ref)
         return
     if "--grooved-grid" in argv:
         grooved_grid(path)
