@@ -114,9 +114,9 @@ def _crossing(P, axis, c, j):
 
     The chord sags inside a convex line by about r (pi / m)^2 / 2 (m vertices): an O(h^2)
     term that comes and goes with whether a vertex lies on the centre line (odd vertex
-    counts on the circumference-adapted rings above ~100 deg), and it made the levels'
-    diameters jump by ~3e-4 between ring counts. The cubic leaves O(h^4); on a vertex it
-    returns that vertex.
+    counts, as on the circumference-adapted rings above ~100 deg), which breaks the
+    levels' Richardson sequence. The cubic leaves O(h^4); on a vertex it returns that
+    vertex.
 
     Examples
     --------

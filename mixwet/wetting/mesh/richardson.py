@@ -78,10 +78,9 @@ _PLAN_MARGIN = 1.25
 # held-out striped scenes whose estimate converges (benchmarks/calibrate_mesh_estimate.py
 # --striped-grid --delta-factor 0.3) was 0.18-0.83, median 0.47, quartiles 0.36 and 0.54;
 # C is that median, so about half of the first tries miss and re-plan with the law scaled
-# to the miss (:func:`next_rings`). The plan's ring counts are even; an odd coarsest level
-# estimated 3-18 times its even neighbours on the benchmark's striped scene until the
-# diameters were read off a cubic through the line vertices (:func:`.measure._crossing`),
-# and the plan kept to multiples of 4 until then.
+# to the miss (:func:`next_rings`). The plan's ring counts are even; odd coarsest levels
+# estimate like their neighbours since the diameters are read off a cubic through the line
+# vertices (:func:`.measure._crossing`; docs/methods/mesh.md).
 _STRIPE_C = 0.47
 # the coarsest n1 of that grid (below it the law and the estimate's safety are unmeasured)
 _STRIPE_MIN_RINGS = 8
