@@ -37,6 +37,7 @@ richardson.py (``_LAW_A``, ``_LAW_B``) on it
 
 from __future__ import annotations
 
+import argparse
 import csv
 import sys
 import time
@@ -435,37 +436,55 @@ def band_grid(path, scenes=BAND_DEPOSITED + BAND_GIBBS):
               + f", Newton steps {sum(r['newton'] for r in sel)}")
 
 
+_MODES = ("fit", "striped", "check", "striped-grid", "striped-check", "striped-high",
+          "grooved-grid", "grooved-check", "grooved-high", "effective-check", "deposited-bands",
+          "deposited-check")
+
+
+def _parse(argv):
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out", nargs="?", default="speed_grid.csv",
+                    help="CSV table to write (with --fit: to read) [default speed_grid.csv]")
+    modes = ap.add_mutually_exclusive_group()
+    for m in _MODES:
+        modes.add_argument(f"--{m}", dest="mode", action="store_const", const=m)
+    ap.add_argument("--delta-factor", type=float, default=0.1,
+                    help="stripe-edge smoothing over the narrower of stripe and gap [-]")
+    ap.add_argument("--ref-rings", type=int, default=STRIPED_REF_RINGS,
+                    help="rings of the striped references")
+    return ap.parse_args(argv)
+
+
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    path = next((a for a in argv if a.endswith(".csv")), "speed_grid.csv")
-    if "--fit" in argv:
+    args = _parse(sys.argv[1:] if argv is None else argv)
+    path, mode = args.out, args.mode
+    if mode == "fit":
         fit(path)
         return
-    if "--striped-grid" in argv or "--striped-check" in argv or "--striped-high" in argv:
-        factor = float(argv[argv.index("--delta-factor") + 1]) if "--delta-factor" in argv else 0.1
-        scenes = (STRIPED_CHECK if "--striped-check" in argv else
-                  STRIPED_HIGH if "--striped-high" in argv else STRIPED_GRID)
-        ref = int(argv[argv.index("--ref-rings") + 1]) if "--ref-rings" in argv else STRIPED_REF_RINGS
-        striped_grid(path, factor, scenes, ref)
+    if mode in ("striped-grid", "striped-check", "striped-high"):
+        scenes = {"striped-grid": STRIPED_GRID, "striped-check": STRIPED_CHECK,
+                  "striped-high": STRIPED_HIGH}[mode]
+        striped_grid(path, args.delta_factor, scenes, args.ref_rings)
         return
-    if "--grooved-grid" in argv:
+    if mode == "grooved-grid":
         grooved_grid(path)
         return
-    if "--grooved-check" in argv or "--grooved-high" in argv:
-        grooved_grid(path, GROOVED_EXPLICIT_CHECK if "--grooved-check" in argv else GROOVED_HIGH,
+    if mode in ("grooved-check", "grooved-high"):
+        grooved_grid(path, GROOVED_EXPLICIT_CHECK if mode == "grooved-check" else GROOVED_HIGH,
                      effective=())
         return
-    if "--effective-check" in argv:
+    if mode == "effective-check":
         grooved_grid(path, (), effective=EFFECTIVE_CHECK)
         return
-    if "--deposited-bands" in argv:
+    if mode == "deposited-bands":
         band_grid(path)
         return
-    if "--deposited-check" in argv:
+    if mode == "deposited-check":
         grooved_grid(path, (), effective=DEPOSITED_CHECK, effective_tols=DEPOSITED_TOLS)
         return
     rows = []
-    if "--striped" in argv:
+    if mode == "striped":
         sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=60.0,
                    substrate=Striped(period=3.0, width=1.0, contact_angle=50.0))
         fine = solve_mesh(sc, rings=64)
@@ -473,7 +492,7 @@ def main(argv=None):
         print("striped reference estimate", fine.error_estimate, flush=True)
         rows += _rows("striped", 60.0, 0.0, sc, ref, (4, 6, 8, 12, 16, 24))
     else:
-        check = "--check" in argv
+        check = mode == "check"
         for bond in CHECK_BONDS if check else BONDS:
             for theta in CHECK_THETAS if check else THETAS:
                 sc = Scene(volume=1.0, surface_tension=1.0, contact_angle=theta,

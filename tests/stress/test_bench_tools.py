@@ -280,3 +280,17 @@ def test_a_scene_without_a_reachable_reference_gets_none():
 
     assert _first_reachable(solve, (1e-5, 1e-4)) is None
     assert _first_reachable(solve, (1e-5, 3e-3, 1e-2)) == 3e-3
+
+
+def test_calibration_script_parses_its_modes_and_refuses_unknown_flags(capsys):
+    # a hand-parsed argv once ran the 5-minute default grid on `--help` and wrote its CSV
+    from benchmarks.calibrate_mesh_estimate import _parse
+
+    a = _parse(["--striped-high", "--ref-rings", "128", "high.csv"])
+    assert (a.mode, a.ref_rings, a.out, a.delta_factor) == ("striped-high", 128, "high.csv", 0.1)
+    assert _parse(["t.csv", "--fit"]).mode == "fit"
+    assert _parse([]).mode is None and _parse([]).out == "speed_grid.csv"
+    for bad in (["--bogus"], ["--striped-grid", "--grooved-grid"], ["--help"]):
+        with pytest.raises(SystemExit) as e:
+            _parse(bad)
+        assert e.value.code == (0 if bad == ["--help"] else 2)
