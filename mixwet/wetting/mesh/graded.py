@@ -12,11 +12,12 @@ What. Rings k = 0..n sit at arc-length fractions sigma(k/n) of the profile, with
 density sigma'(u) proportional to w(u) = 1 + (eps - 1) q((u - 1/2) / (1/2)) (q the C2
 smoothstep of :mod:`.wall`, 0 below u = 1/2): uniform over the inner half of the rings,
 falling smoothly to eps times the interior spacing at the line. Each ring carries
-max(6, round(2 pi r_k / ds_k)) vertices (6 k where the spacing is uniform), ds_k the local ring spacing, so the
-triangles stay near-equilateral from the coarse interior to the fine band. eps is chosen
-(bisection) so that the line carries ``factor`` times the 6 n vertices of the uniform
-mesh. The family is self-similar in u under n -> 2n (the same sigma), which Richardson
-extrapolation needs; the vertex counts per ring roughly double with n.
+max(6, round(2 pi r_k / ds_k)) vertices, ds_k the local ring spacing, so the triangles stay
+near-equilateral from the coarse interior to the fine band (near the apex about 2 pi k, not
+the hexagonal 6 k: 6, 12, 18, 24, 29 on 10 rings, 6, 13, 19, 25, 31 on 20 at 60 deg with
+factor 2). eps is chosen (bisection) so that the line carries ``factor`` times the 6 n
+vertices of the uniform mesh. The family is self-similar in u under n -> 2n (the same sigma), which Richardson
+extrapolation needs, up to the rounding of the ring counts, which roughly double with n.
 
 The uniform mesh (:func:`.build.build_from_profile`) is what every round flat-substrate
 solve still uses; this builder is only called by the explicit groove model when the line
