@@ -24,14 +24,16 @@ Method (each forward solve is a mesh solve costing seconds, so few are used):
    is more than twice the corrected distance (towards wetting the pattern holds the line,
    and the footprint can fall and rise within its resolution). The two give
    s_i = dO_i/dtheta for the observables O_i (D_par, D_perp, contact area), widened while
-   no given observable changes by more than twice its resolution sigma_i over the span.
+   no given observable changes by more than twice its resolution sigma_i over the span, but
+   not into another regime than the first solve's.
 3. One residual, with the slopes held fixed,
 
        c(theta) = sum_i s_i (O_i(theta) - O_i^meas) / sigma_i^2,
 
    the Gauss-Newton normal equation of the weighted least-squares fit of one theta_Y to the
    given observables (with one observable, its root). c increases with theta wherever each
-   O_i is monotone; it is bracketed by secant steps from the two (1.3x the predicted
+   O_i is monotone; it is bracketed (a rise through zero between neighbouring solved
+   points) by secant steps from the two (1.3x the predicted
    distance, at least the xtol below, at most 4x the last step) and solved by Brent's method
    (:func:`scipy.optimize.brentq`) to ``xtol`` = a third of the angle error the forward
    solves cause, by their tolerance or by the resolution sigma_i of the bracket's two solves
@@ -482,8 +484,8 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
         if nxt == b.theta:
             break
         got = _solve_near(F, nxt, lo, hi, failed)
-        if got is None:
-            break
+        if got is None or got.regime != a.regime:
+            break      # slopes across a regime change say nothing of either regime's trend
         b = got
     slopes = {k: (b.values[k] - a.values[k]) / (b.theta - a.theta) for k in meas}
     if all(s == 0.0 for s in slopes.values()):
@@ -506,7 +508,10 @@ def patterned_angle_from_footprint(*, volume, surface_tension, substrate, diamet
                    / 3.0, _angle_error(meas, slopes, w, {k: ftol * meas[k] for k in meas}) / 3.0,
                    1e-4)
     for _ in range(16):
-        if pts[0][1] <= 0.0 <= pts[-1][1]:
+        # a rise through zero between neighbouring solves brackets a root (c need not be
+        # monotone across a regime change, where a solved point of the other regime may lie)
+        if pts[0][1] <= 0.0 <= pts[-1][1] or any(
+                p0[1] <= 0.0 <= p1[1] for p0, p1 in zip(pts, pts[1:], strict=False)):
             break
         down = pts[0][1] > 0.0            # every c > 0: the root lies below the solved points
         (ta, ca), (tb, cb) = (pts[0], pts[1]) if down else (pts[-2], pts[-1])

@@ -187,10 +187,11 @@ def _fake_solve(monkeypatch, dpar, dper, regime=lambda th: "Gibbs limit", fail=(
         if any(abs(th - f) < 1e-9 for f in fail):
             raise ConvergenceError("fake mesh failure", 1, 1.0)
         a, b = dpar(th), dper(th)
+        e = err(th) if callable(err) else err
         return types.SimpleNamespace(
             base_diameter_parallel=a, base_diameter_perpendicular=b,
-            contact_area=math.pi / 4 * a * b, error_estimate=err, spreads=False,
-            converged=err <= 1e-3, extra={"grooves": "effective", "pinning": regime(th)})
+            contact_area=math.pi / 4 * a * b, error_estimate=e, spreads=False,
+            converged=e <= 1e-3, extra={"grooves": "effective", "pinning": regime(th)})
 
     monkeypatch.setattr(solve_mod, "solve", fake)
     return calls
@@ -278,6 +279,29 @@ def test_fake_fold_is_refused(monkeypatch):
     with pytest.raises(ConvergenceError, match="not monotone"):
         contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
                                      diameter_parallel=4.9e-3, theta_start=52.0)
+
+
+def test_fake_coarse_gibbs_slopes_do_not_reach_across_the_regime_change(monkeypatch):
+    # the shape of methanol + ethanol (x = 0.7) on grooved-polycarbonate at theta_Y 56.2 deg
+    # (mixwet 2026-12-24, solved from 57.06 deg): round as deposited below ~50 deg, a long
+    # rivulet pinned across in the Gibbs limit whose D_par falls by ~0.8 mm/deg, with
+    # estimates of ~20 % just below the start. The probes near the root resolved no change,
+    # the widening stepped into the as-deposited regime (43.9 deg), and slopes of the wrong
+    # sign made the inverse refuse ("not monotone"); kept within the regime, the cached
+    # as-deposited solve must not hide the root from the bracket search either
+    gibbs = lambda th: th >= 50.0  # noqa: E731
+    dpar = lambda th: 12e-3 - 0.8e-3 * (th - 54.0) if gibbs(th) else 6e-3 + 30e-6 * (th - 45.0)  # noqa: E731
+    dper = lambda th: 1.37e-3 + 0.07e-3 * (th - 54.0) if gibbs(th) else 4.7e-3 - 20e-6 * (th - 45.0)  # noqa: E731
+    reg = lambda th: "Gibbs limit" if gibbs(th) else "as-deposited"  # noqa: E731
+    err = lambda th: (0.01 if th >= 57.0 else 0.2) if gibbs(th) else 1e-3  # noqa: E731
+    calls = _fake_solve(monkeypatch, dpar, dper, reg, err=err)
+    r = contact_angle_from_footprint(volume=V, surface_tension=GAMMA, substrate=CD,
+                                     diameter_parallel=dpar(56.2), diameter_perpendicular=dper(56.2),
+                                     theta_start=57.06)
+    assert min(calls) < 50.0                  # the widening did reach the other regime
+    assert "Gibbs" in r.regime
+    assert abs(r.contact_angle - 56.2) <= r.contact_angle_error
+    assert r.dtheta_ddiameter_parallel < 0
 
 
 def test_fake_gap_between_regimes_is_an_input_error(monkeypatch):
