@@ -1253,9 +1253,10 @@ def _flag_step(tab, series, o, support=None):
 
 def _drop_resolution(tab, norm, support) -> np.ndarray:
     """Per row, the deviation below which a difference of normalised diameters has no sign on
-    grooves [-, of the normalised scale]: 3 x the row's ideal and simulated drops' error
-    estimates (bounds), plus, where the two sides are normalised by different drops, the
-    largest such sum over ``support`` (one of them normalises each side). With ``"first"`` or
+    grooves [-, of the normalised scale]: the sum of the row's ideal and simulated drops' error
+    estimates, which are bounds (measured on the effective model's held-out drops: true error
+    over estimate at most 0.80, docs/methods/mesh.md), plus, where the two sides are normalised
+    by different drops, the largest such sum over ``support`` (one of them normalises each side). With ``"first"`` or
     ``"last"`` at a pure end both sides share the normalising drop (one solve), whose error
     then scales the deviation itself; with ``"none"`` or a number nothing is normalised.
 
@@ -1266,9 +1267,9 @@ def _drop_resolution(tab, norm, support) -> np.ndarray:
     ...                   "error_estimate_sim": [1e-3, 1e-3, float("nan")],
     ...                   "diameter_ideal_m": [1.0, 1.1, 1.2], "diameter_sim_m": [1.0, 1.2, 1.3]})
     >>> _drop_resolution(t, "first", np.ones(3, bool)).round(6).tolist()   # shared drop
-    [0.006, 0.009, 0.012]
-    >>> _drop_resolution(t, "max", np.ones(3, bool)).round(6).tolist()     # + 3 x 0.004
-    [0.018, 0.021, 0.024]
+    [0.002, 0.003, 0.004]
+    >>> _drop_resolution(t, "max", np.ones(3, bool)).round(6).tolist()     # + 0.004
+    [0.006, 0.007, 0.008]
     """
     e = (np.nan_to_num(tab["error_estimate_ideal"].to_numpy(dtype=float))
          + np.nan_to_num(tab["error_estimate_sim"].to_numpy(dtype=float)))
@@ -1281,7 +1282,7 @@ def _drop_resolution(tab, norm, support) -> np.ndarray:
             shared = tab["diameter_ideal_m"].iloc[r] == tab["diameter_sim_m"].iloc[r]
         if not shared:
             extra = float(e[rows].max())
-    return 3.0 * (e + extra)
+    return e + extra
 
 
 # --- metadata -----------------------------------------------------------------------------

@@ -167,6 +167,25 @@ def test_seed_like_synthetic_grooved_set():
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("planted", [(21,), ()])
+def test_gibbs_limit_synthetic_set_flags_exactly_the_planted_composition(planted):
+    """SYNTHETIC, Gibbs-pinned (60 deg pure methanol, 67 deg pure ethanol, the seed grid's
+    ends in that regime), minus 1 deg at the planted 21 %. Its deviation is about twice the
+    sum of its two drops' error bounds (mixwet 2026-12-24), so a threshold of 3 times that sum
+    (the rule before) left it unsigned; nothing planted, nothing is flagged."""
+    from mixwet.analysis.synthetic import synthetic_grooved_measured
+
+    m = synthetic_grooved_measured(percents=(0, 10, 21, 30, 100), planted=planted,
+                                   theta_ends=(60.0, 67.0))
+    run = run_deviations("methanol-ethanol", measured=m.drop(columns=["theta_young_assumed_deg",
+                                                                       "planted_sign"]),
+                         substrate="polycarbonate", surface="grooved")
+    t = run.table
+    assert set(t["regime"]) == {"effective, Gibbs limit"} and run.meta["n_unconverged"] == 0
+    assert t.loc[t["flag"], "percent"].tolist() == [float(p) for p in planted]
+
+
+@pytest.mark.slow
 def test_cli_grooved_measured_csv_in_mm_and_um(tmp_path, capsys):
     """The command line end to end on a SYNTHETIC grooved CSV (mm and um columns), figures
     included; the checkpoint store keeps the groove-aware inverses (rerun solves nothing)."""
