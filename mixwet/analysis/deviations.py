@@ -1256,9 +1256,10 @@ def _drop_resolution(tab, norm, support) -> np.ndarray:
     grooves [-, of the normalised scale]: the sum of the row's ideal and simulated drops' error
     estimates, which are bounds (measured on the effective model's held-out drops: true error
     over estimate at most 0.80, docs/methods/mesh.md), plus, where the two sides are normalised
-    by different drops, the largest such sum over ``support`` (one of them normalises each side). With ``"first"`` or
-    ``"last"`` at a pure end both sides share the normalising drop (one solve), whose error
-    then scales the deviation itself; with ``"none"`` or a number nothing is normalised.
+    by different drops, the largest such sum over ``support`` (one of them normalises each
+    side). With ``"first"`` or ``"last"`` at a pure end both sides share the normalising drop
+    (one solve), whose error then scales the deviation itself; with ``"none"`` or a number
+    nothing is normalised.
 
     Examples
     --------

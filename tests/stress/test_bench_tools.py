@@ -282,7 +282,7 @@ def test_a_scene_without_a_reachable_reference_gets_none():
     assert _first_reachable(solve, (1e-5, 3e-3, 1e-2)) == 3e-3
 
 
-def test_calibration_script_parses_its_modes_and_refuses_unknown_flags(capsys):
+def test_calibration_script_parses_its_modes_and_refuses_unknown_flags():
     # a hand-parsed argv once ran the 5-minute default grid on `--help` and wrote its CSV
     from benchmarks.calibrate_mesh_estimate import _parse
 

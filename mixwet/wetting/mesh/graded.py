@@ -16,8 +16,9 @@ max(6, round(2 pi r_k / ds_k)) vertices, ds_k the local ring spacing, so the tri
 near-equilateral from the coarse interior to the fine band (near the apex about 2 pi k, not
 the hexagonal 6 k: 6, 12, 18, 24, 29 on 10 rings, 6, 13, 19, 25, 31 on 20 at 60 deg with
 factor 2). eps is chosen (bisection) so that the line carries ``factor`` times the 6 n
-vertices of the uniform mesh. The family is self-similar in u under n -> 2n (the same sigma), which Richardson
-extrapolation needs, up to the rounding of the ring counts, which roughly double with n.
+vertices of the uniform mesh. The family is self-similar in u under n -> 2n (the same
+sigma), which Richardson extrapolation needs, up to the rounding of the ring counts, which
+roughly double with n.
 
 The uniform mesh (:func:`.build.build_from_profile`) is what every round flat-substrate
 solve still uses; this builder is only called by the explicit groove model when the line
